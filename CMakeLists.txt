@@ -17,6 +17,9 @@ option(QUADSMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 include(cmake/QuadsmcWarnings.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# FFTW 3 (Debian libfftw3-dev) for the metrics' spectral share; found through its pkg-config file.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
 if(QUADSMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -12,7 +12,7 @@ add_library(quadsmc ${QUADSMC_CORE_SOURCES})
 add_library(quadsmc::quadsmc ALIAS quadsmc)
 target_include_directories(quadsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                           $<INSTALL_INTERFACE:include>)
-target_link_libraries(quadsmc PUBLIC Eigen3::Eigen)
+target_link_libraries(quadsmc PUBLIC Eigen3::Eigen PRIVATE PkgConfig::FFTW3)
 target_compile_features(quadsmc PUBLIC cxx_std_20)
 set_target_properties(quadsmc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 quadsmc_set_warnings(quadsmc)

@@ -1,12 +1,12 @@
-// Issue 6: the spectral share's radix-2 real FFT against Eigen's kissfft (the pre-optimisation
+// The spectral share (FFTW's real FFT) against Eigen's kissfft (the pre-optimisation
 // code, reference_sim.cpp) and against a direct O(n^2) DFT in long double. Same definition
 // (zero padding to a power of two, one-sided bins 1..N/2, bin k above the cutoff when
 // k / (N h) > cutoff), so the shares agree to rounding.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <optional>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "quadsmc/common/types.hpp"
@@ -142,28 +142,43 @@ TEST(SpectralShare, NyquistToneIsAllHighAndSlowToneAllLow) {
 namespace quadsmc {
 namespace {
 
-TEST(SpectralShare, EveryKernelGivesTheSameBits) {
-  // The plain, SSE2 and AVX butterflies perform the same IEEE operations per element: the share
-  // must not depend on the machine the run happens on.
+TEST(SpectralShare, ConcurrentThreadsGetTheSameBitsAsOneThread) {
+  // The sweep computes shares on every thread at once: FFTW's planner is shared (plans cached per
+  // length under a lock), the work arrays are per thread. Lengths are interleaved so threads make
+  // plans concurrently; each share must equal, bit for bit, the one computed alone.
   std::mt19937_64 rng(80);
   std::normal_distribution<double> noise(0.0, 1.0);
-  int compared = 0;
-  for (std::size_t n : {4, 8, 17, 64, 1000, 6001, 12001, 40000}) {
+  const std::vector<std::size_t> lengths = {4, 8, 17, 64, 1000, 6001, 12001, 40000, 300, 5};
+  std::vector<std::vector<double>> signals;
+  for (std::size_t n : lengths) {
     std::vector<double> x(n);
     for (double& v : x) v = noise(rng);
-    const std::optional<double> plain = detail::HighFrequencyPowerShareUsing(
-        detail::SpectrumKernel::kPlain, x.data(), n, 1, 0.005, 10.0);
-    ASSERT_TRUE(plain.has_value());
-    EXPECT_EQ(*plain, HighFrequencyPowerShare(x.data(), n, 1, 0.005, 10.0)) << n;
-    for (detail::SpectrumKernel k : {detail::SpectrumKernel::kSse2, detail::SpectrumKernel::kAvx}) {
-      const std::optional<double> other =
-          detail::HighFrequencyPowerShareUsing(k, x.data(), n, 1, 0.005, 10.0);
-      if (!other) continue;  // not built in, or this CPU lacks it
-      EXPECT_EQ(*plain, *other) << n << " kernel " << static_cast<int>(k);
-      ++compared;
-    }
+    signals.push_back(std::move(x));
   }
-  EXPECT_GT(compared, 0) << "no vector kernel on this machine: the comparison ran on nothing";
+  constexpr int kThreads = 4, kRounds = 3;
+  std::vector<std::vector<double>> got(kThreads);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < kThreads; ++t)
+    pool.emplace_back([&, t] {
+      for (int round = 0; round < kRounds; ++round)
+        for (std::size_t i = 0; i < signals.size(); ++i) {
+          const std::vector<double>& x =
+              signals[(i + static_cast<std::size_t>(t)) % signals.size()];
+          got[static_cast<std::size_t>(t)].push_back(
+              HighFrequencyPowerShare(x.data(), x.size(), 1, 0.005, 10.0));
+        }
+    });
+  for (std::thread& th : pool) th.join();
+  for (int t = 0; t < kThreads; ++t)
+    for (int round = 0; round < kRounds; ++round)
+      for (std::size_t i = 0; i < signals.size(); ++i) {
+        const std::vector<double>& x = signals[(i + static_cast<std::size_t>(t)) % signals.size()];
+        const double alone = HighFrequencyPowerShare(x.data(), x.size(), 1, 0.005, 10.0);
+        EXPECT_EQ(
+            got[static_cast<std::size_t>(t)][static_cast<std::size_t>(round) * signals.size() + i],
+            alone)
+            << "thread " << t << " length " << x.size();
+      }
 }
 
 }  // namespace

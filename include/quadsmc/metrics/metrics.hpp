@@ -9,7 +9,6 @@
 #include <array>
 #include <cstddef>
 #include <limits>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -126,21 +125,10 @@ Metrics ComputeMetrics(const std::vector<LogRow>& log, const std::vector<MetricW
 /// Share of the AC power of x (mean removed) at frequencies above cutoff_hz, from its DFT.
 /// The n samples (stride apart) are zero-padded to the next power of two N; the power of bin k is
 /// |X_k|^2 for k = 1..N/2 (one-sided, the mean's bin 0 left out) and bin k is above the cutoff when
-/// k / (N h) > cutoff_hz. Since issue 6 the DFT is a radix-2 real FFT (docs/performance.md): the
-/// same definition, different rounding (agrees with the previous kissfft to ~1e-14).
+/// k / (N h) > cutoff_hz. The DFT is FFTW's real-input FFT (planned with FFTW_ESTIMATE: the same
+/// algorithm for a length in every run on a machine); it agrees with a direct long-double DFT and
+/// with the kissfft of the first version to ~1e-14 (docs/performance.md).
 double HighFrequencyPowerShare(const double* x, std::size_t n, std::size_t stride,
                                double sample_period, double cutoff_hz);
-
-namespace detail {
-/// The FFT butterfly kernels behind HighFrequencyPowerShare (chosen once per process, the
-/// fastest this CPU runs). They perform the same IEEE operations per element, so the results do
-/// not depend on the machine; tests check that.
-enum class SpectrumKernel { kBest, kPlain, kSse2, kAvx };
-/// HighFrequencyPowerShare with the given kernel; nullopt when it is not built in or the CPU
-/// lacks the instructions. For tests.
-std::optional<double> HighFrequencyPowerShareUsing(SpectrumKernel kernel, const double* x,
-                                                   std::size_t n, std::size_t stride,
-                                                   double sample_period, double cutoff_hz);
-}  // namespace detail
 
 }  // namespace quadsmc

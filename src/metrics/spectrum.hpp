@@ -1,0 +1,14 @@
+#pragma once
+/// @file The spectral share of the metrics (SPEC §15 "chattering"): FFTW's real-input FFT of the
+/// zero-padded window. Internal to src/metrics; the public entry is HighFrequencyPowerShare.
+
+#include <cstddef>
+
+namespace quadsmc::spectrum {
+
+/// HighFrequencyPowerShare (metrics.hpp) of a signal whose mean is already known (the metrics
+/// accumulator computes the four inputs' means in one pass).
+double ShareWithMean(const double* x, std::size_t n, std::size_t stride, double mean,
+                     double sample_period, double cutoff_hz);
+
+}  // namespace quadsmc::spectrum
