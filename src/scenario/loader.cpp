@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <type_traits>
 
 #include "internal.hpp"
 #include "quadsmc/common/validation.hpp"
@@ -72,6 +73,17 @@ constexpr Domain kNonNegative{Domain::kNonNegative};
 constexpr Domain Open(double lo, double hi) { return {Domain::kOpen, lo, hi}; }
 constexpr Domain Closed(double lo, double hi) { return {Domain::kClosed, lo, hi}; }
 constexpr Domain Greater(double lo) { return {Domain::kGreater, lo, 0.0}; }
+constexpr Domain LeftOpen(double lo, double hi) { return {Domain::kLeftOpen, lo, hi}; }
+
+/// One key of a scenario table, declared once: its name, the member of T it sets (which keeps its
+/// value when the key is absent) and, for numbers, the domain every number must lie in. What a
+/// member's type accepts follows from the type: Reader::Read.
+template <class T, class M>
+struct Field {
+  std::string_view key;
+  M T::*member;
+  Domain domain = kFinite;
+};
 
 const toml::table& EmptyTable() {
   static const toml::table empty;
@@ -238,6 +250,23 @@ class Reader {
     return {a[0], a[1], a[2]};
   }
 
+  /// The value of key `k` into `v` (kept when absent), as `v`'s type reads: a number in `d`, a
+  /// per-axis array or a 3-vector of numbers in `d`, a boolean, a string, an enum's name.
+  void Read(std::string_view k, double& v, Domain d) { v = Number(k, v, d); }
+  void Read(std::string_view k, AxisArray& v, Domain d) { v = Axes(k, v, d); }
+  void Read(std::string_view k, Vec3& v, Domain d) { v = Vector3(k, v, d); }
+  void Read(std::string_view k, bool& v, Domain) { v = Bool(k, v); }
+  void Read(std::string_view k, std::string& v, Domain) { v = String(k, v); }
+  template <class E>
+  requires std::is_enum_v<E>
+  void Read(std::string_view k, E& v, Domain) { v = Enum(k, v); }
+
+  /// Reads each field into `object`, in the order given (the order errors are found in).
+  template <class T, class... M>
+  void Fields(T& object, const Field<T, M>&... fields) {
+    (Read(fields.key, object.*fields.member, fields.domain), ...);
+  }
+
   /// A sub-table (an empty one when absent).
   Reader Sub(std::string_view k) {
     const toml::node* n = Get(k);
@@ -283,16 +312,15 @@ class Reader {
 };
 
 void ReadVehicleFields(Reader& r, VehicleParameters& p) {
-  p.gravity = r.Number("gravity", p.gravity, kPositive);
-  p.arm_length = r.Number("arm_length", p.arm_length, kPositive);
-  p.mass = r.Number("mass", p.mass, kPositive);
-  p.inertia_x = r.Number("inertia_x", p.inertia_x, kPositive);
-  p.inertia_y = r.Number("inertia_y", p.inertia_y, kPositive);
-  p.inertia_z = r.Number("inertia_z", p.inertia_z, kPositive);
-  p.rotor_inertia = r.Number("rotor_inertia", p.rotor_inertia, kNonNegative);
-  p.drag = r.Axes("drag", p.drag, kNonNegative);
-  p.thrust_coefficient = r.Number("thrust_coefficient", p.thrust_coefficient, kPositive);
-  p.torque_coefficient = r.Number("torque_coefficient", p.torque_coefficient, kPositive);
+  using V = VehicleParameters;
+  r.Fields(
+      p, Field{"gravity", &V::gravity, kPositive}, Field{"arm_length", &V::arm_length, kPositive},
+      Field{"mass", &V::mass, kPositive}, Field{"inertia_x", &V::inertia_x, kPositive},
+      Field{"inertia_y", &V::inertia_y, kPositive}, Field{"inertia_z", &V::inertia_z, kPositive},
+      Field{"rotor_inertia", &V::rotor_inertia, kNonNegative},
+      Field{"drag", &V::drag, kNonNegative},
+      Field{"thrust_coefficient", &V::thrust_coefficient, kPositive},
+      Field{"torque_coefficient", &V::torque_coefficient, kPositive});
 }
 
 VehicleParameters PresetOrFail(Reader& r, std::string_view key, const std::string& def,
@@ -303,19 +331,18 @@ VehicleParameters PresetOrFail(Reader& r, std::string_view key, const std::strin
 }
 
 ModelOptions ReadModel(Reader r) {
+  using O = ModelOptions;
   ModelOptions m;
-  m.gravity = r.Enum("gravity", m.gravity);
-  m.pitch_gyro = r.Enum("pitch_gyro", m.pitch_gyro);
-  m.yaw_input_coefficient = r.Number("yaw_input_coefficient", m.yaw_input_coefficient, kFinite);
+  r.Fields(m, Field{"gravity", &O::gravity}, Field{"pitch_gyro", &O::pitch_gyro},
+           Field{"yaw_input_coefficient", &O::yaw_input_coefficient});
   if (m.yaw_input_coefficient == 0.0)
     r.Fail(r.table().get("yaw_input_coefficient"), r.Key("yaw_input_coefficient"), "0",
            "non-zero (u4 must act on yaw)");
-  m.yaw_drag = r.Enum("yaw_drag", m.yaw_drag);
-  m.disturbance_mode = r.Enum("disturbance_mode", m.disturbance_mode);
+  r.Fields(m, Field{"yaw_drag", &O::yaw_drag}, Field{"disturbance_mode", &O::disturbance_mode});
   Reader mx = r.Sub("mixer");
-  m.mixer.pattern = mx.Enum("pattern", m.mixer.pattern);
-  m.mixer.clamp_negative_squares =
-      mx.Bool("clamp_negative_squares", m.mixer.clamp_negative_squares);
+  using X = decltype(m.mixer);
+  mx.Fields(m.mixer, Field{"pattern", &X::pattern},
+            Field{"clamp_negative_squares", &X::clamp_negative_squares});
   if (const toml::node* n = mx.Get("matrix")) {
     const auto* a = n->as_array();
     const std::string allowed = "a 4x4 array of finite numbers [[...], [...], [...], [...]]";
@@ -349,34 +376,31 @@ ReferenceSpec ReadReference(Reader r) {
   const std::string kind = r.Choice("kind", "paper", ReferenceKindNames());
   ReferenceSpec spec;
   if (kind == "paper") {
+    using P = PaperTrajectory;
     PaperTrajectory p;
-    p.amplitude = r.Number("amplitude", p.amplitude, kFinite);
-    p.angular_frequency = r.Number("angular_frequency", p.angular_frequency, kFinite);
-    p.step_height = r.Number("step_height", p.step_height, kFinite);
-    p.step_time = r.Number("step_time", p.step_time, kNonNegative);
-    p.yaw = r.Number("yaw", p.yaw, kFinite);
+    r.Fields(p, Field{"amplitude", &P::amplitude},
+             Field{"angular_frequency", &P::angular_frequency},
+             Field{"step_height", &P::step_height}, Field{"step_time", &P::step_time, kNonNegative},
+             Field{"yaw", &P::yaw});
     spec = p;
   } else if (kind == "hover") {
+    using H = HoverReference;
     HoverReference h;
-    h.position = r.Vector3("position", h.position, kFinite);
-    h.yaw = r.Number("yaw", h.yaw, kFinite);
+    r.Fields(h, Field{"position", &H::position}, Field{"yaw", &H::yaw});
     spec = h;
   } else if (kind == "helix") {
+    using H = HelixReference;
     HelixReference h;
-    h.center = r.Vector3("center", h.center, kFinite);
-    h.radius = r.Number("radius", h.radius, kPositive);
-    h.angular_frequency = r.Number("angular_frequency", h.angular_frequency, kFinite);
-    h.climb_rate = r.Number("climb_rate", h.climb_rate, kFinite);
-    h.phase = r.Number("phase", h.phase, kFinite);
-    h.yaw = r.Number("yaw", h.yaw, kFinite);
+    r.Fields(h, Field{"center", &H::center}, Field{"radius", &H::radius, kPositive},
+             Field{"angular_frequency", &H::angular_frequency}, Field{"climb_rate", &H::climb_rate},
+             Field{"phase", &H::phase}, Field{"yaw", &H::yaw});
     spec = h;
   } else {
+    using F = FigureEightReference;
     FigureEightReference f;
-    f.center = r.Vector3("center", f.center, kFinite);
-    f.amplitude_x = r.Number("amplitude_x", f.amplitude_x, kPositive);
-    f.amplitude_y = r.Number("amplitude_y", f.amplitude_y, kPositive);
-    f.angular_frequency = r.Number("angular_frequency", f.angular_frequency, kFinite);
-    f.yaw = r.Number("yaw", f.yaw, kFinite);
+    r.Fields(f, Field{"center", &F::center}, Field{"amplitude_x", &F::amplitude_x, kPositive},
+             Field{"amplitude_y", &F::amplitude_y, kPositive},
+             Field{"angular_frequency", &F::angular_frequency}, Field{"yaw", &F::yaw});
     spec = f;
   }
   r.Finish();
@@ -387,9 +411,9 @@ DisturbanceSource ReadDisturbance(Reader r) {
   DisturbanceSource d;
   d.preset = r.Choice("preset", d.preset,
                       {std::string(kDisturbancePresetPaper), std::string(kDisturbancePresetNone)});
-  d.onset = r.Number("onset", d.onset, kNonNegative);
-  d.time_shifted = r.Bool("time_shifted", d.time_shifted);
-  d.scale = r.Number("scale", d.scale, kFinite);
+  using S = DisturbanceSource;
+  r.Fields(d, Field{"onset", &S::onset, kNonNegative}, Field{"time_shifted", &S::time_shifted},
+           Field{"scale", &S::scale});
   if (const toml::array* a = r.TableArray("components")) {
     for (std::size_t i = 0; i < a->size(); ++i) {
       Reader c(*a->get(i)->as_table(), r.Key("components") + "[" + std::to_string(i) + "]",
@@ -398,14 +422,12 @@ DisturbanceSource ReadDisturbance(Reader r) {
       if (!c.Has("axis"))
         c.Fail(a->get(i), c.Key("axis"), "(missing)", EnumAllowed<Axis>(),
                "missing key (one of " + EnumAllowed<Axis>() + ")");
-      comp.axis = c.Enum("axis", comp.axis);
-      comp.shape = c.Enum("shape", comp.shape);
-      comp.amplitude = c.Number("amplitude", comp.amplitude, kFinite);
-      comp.frequency = c.Number("frequency", comp.frequency, kFinite);
-      comp.phase = c.Number("phase", comp.phase, kFinite);
-      comp.start_time = c.Number("start_time", comp.start_time, kNonNegative);
+      using C = DisturbanceComponent;
+      c.Fields(comp, Field{"axis", &C::axis}, Field{"shape", &C::shape},
+               Field{"amplitude", &C::amplitude}, Field{"frequency", &C::frequency},
+               Field{"phase", &C::phase}, Field{"start_time", &C::start_time, kNonNegative});
       if (auto end = c.OptionalNumber("end_time", Greater(comp.start_time))) comp.end_time = *end;
-      comp.time_shifted = c.Bool("time_shifted", comp.time_shifted);
+      c.Fields(comp, Field{"time_shifted", &C::time_shifted});
       c.Finish();
       d.components.push_back(comp);
     }
@@ -420,38 +442,32 @@ ControllerConfig ReadController(Reader& c, const std::string& name, const std::s
   k.name = name;
   k.law = law;
   k.yaw_drag = model_yaw_drag;  // the controller assumes the plant's form unless told otherwise
-  k.surface_slope = c.Axes("surface_slope", k.surface_slope, kPositive);
-  k.switching_gain = c.Axes("switching_gain", k.switching_gain, kNonNegative);
-  k.alpha = c.Axes("alpha", k.alpha, kNonNegative);
-  k.beta = c.Axes("beta", k.beta, kNonNegative);
-  k.gamma = c.Axes("gamma", k.gamma, kNonNegative);
-  k.epsilon = c.Axes("epsilon", k.epsilon, Open(0.0, 1.0));
-  k.mu1_form = c.Enum("mu1_form", k.mu1_form);
-  k.mu2_form = c.Enum("mu2_form", k.mu2_form);
+  using K = ControllerConfig;
+  c.Fields(k, Field{"surface_slope", &K::surface_slope, kPositive},
+           Field{"switching_gain", &K::switching_gain, kNonNegative},
+           Field{"alpha", &K::alpha, kNonNegative}, Field{"beta", &K::beta, kNonNegative},
+           Field{"gamma", &K::gamma, kNonNegative}, Field{"epsilon", &K::epsilon, Open(0.0, 1.0)},
+           Field{"mu1_form", &K::mu1_form}, Field{"mu2_form", &K::mu2_form});
   {
     Reader s = c.Sub("mu_shape");
-    k.mu_shape.alpha = s.Number("alpha", k.mu_shape.alpha, kPositive);
-    k.mu_shape.p = s.Number("p", k.mu_shape.p, kPositive);
+    using M = decltype(k.mu_shape);
+    s.Fields(k.mu_shape, Field{"alpha", &M::alpha, kPositive}, Field{"p", &M::p, kPositive});
     s.Finish();
   }
-  k.error_term = c.Enum("error_term", k.error_term);
-  k.desired_derivative = c.Enum("desired_derivative", k.desired_derivative);
-  k.filter_natural_frequency =
-      c.Number("filter_natural_frequency", k.filter_natural_frequency, kPositive);
-  k.thrust_angles = c.Enum("thrust_angles", k.thrust_angles);
-  k.yaw_drag = c.Enum("yaw_drag", k.yaw_drag);
+  c.Fields(k, Field{"error_term", &K::error_term},
+           Field{"desired_derivative", &K::desired_derivative},
+           Field{"filter_natural_frequency", &K::filter_natural_frequency, kPositive},
+           Field{"thrust_angles", &K::thrust_angles}, Field{"yaw_drag", &K::yaw_drag});
   {
     Reader g = c.Sub("guards");
-    k.guards.enabled = g.Bool("enabled", k.guards.enabled);
-    k.guards.min_vertical_thrust_ratio =
-        g.Number("min_vertical_thrust_ratio", k.guards.min_vertical_thrust_ratio, Open(0.0, 1.0));
-    k.guards.min_tilt_cosine =
-        g.Number("min_tilt_cosine", k.guards.min_tilt_cosine, Open(0.0, 1.0));
+    using G = decltype(k.guards);
+    g.Fields(k.guards, Field{"enabled", &G::enabled},
+             Field{"min_vertical_thrust_ratio", &G::min_vertical_thrust_ratio, Open(0.0, 1.0)},
+             Field{"min_tilt_cosine", &G::min_tilt_cosine, Open(0.0, 1.0)});
     g.Finish();
   }
-  k.angle_limits = c.Enum("angle_limits", k.angle_limits);
-  k.max_desired_tilt =
-      c.Number("max_desired_tilt", k.max_desired_tilt, {Domain::kLeftOpen, 0.0, 0.5 * kPi});
+  c.Fields(k, Field{"angle_limits", &K::angle_limits},
+           Field{"max_desired_tilt", &K::max_desired_tilt, LeftOpen(0.0, 0.5 * kPi)});
   c.Finish();
   return k;
 }
@@ -593,19 +609,17 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
   sim.disturbance = BuildDisturbance(s.disturbance);
   {
     Reader r = root.Sub("initial");
-    sim.initial.position = r.Vector3("position", sim.initial.position, kFinite);
-    sim.initial.velocity = r.Vector3("velocity", sim.initial.velocity, kFinite);
-    sim.initial.euler = r.Vector3("euler", sim.initial.euler, kFinite);
-    sim.initial.euler_rates = r.Vector3("euler_rates", sim.initial.euler_rates, kFinite);
+    using I = decltype(sim.initial);
+    r.Fields(sim.initial, Field{"position", &I::position}, Field{"velocity", &I::velocity},
+             Field{"euler", &I::euler}, Field{"euler_rates", &I::euler_rates});
     r.Finish();
   }
   {
     Reader r = root.Sub("simulation");
-    sim.integrator = r.Enum("integrator", sim.integrator);
-    sim.step = r.Number("step", sim.step, kPositive);
-    sim.duration = r.Number("duration", sim.duration, kPositive);
-    sim.timing = r.Enum("timing", sim.timing);
-    sim.control_period = r.Number("control_period", sim.control_period, kPositive);
+    using C = SimulationConfig;
+    r.Fields(sim, Field{"integrator", &C::integrator}, Field{"step", &C::step, kPositive},
+             Field{"duration", &C::duration, kPositive}, Field{"timing", &C::timing},
+             Field{"control_period", &C::control_period, kPositive});
     // SPEC §11: a fixed step that divides the duration and the control period.
     const double n = sim.duration / sim.step;
     if (!(std::abs(n - std::round(n)) <= 1e-9 * std::max(1.0, n)))
@@ -625,25 +639,26 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
   }
   {
     Reader r = root.Sub("limits");
-    sim.limits.max_tilt = r.Number("max_tilt", sim.limits.max_tilt, Open(0.0, kPi));
-    sim.limits.max_position = r.Number("max_position", sim.limits.max_position, kPositive);
+    using L = decltype(sim.limits);
+    r.Fields(sim.limits, Field{"max_tilt", &L::max_tilt, Open(0.0, kPi)},
+             Field{"max_position", &L::max_position, kPositive});
     r.Finish();
   }
   {
     Reader r = root.Sub("metrics");
-    sim.metrics.hf_cutoff_hz = r.Number("hf_cutoff_hz", sim.metrics.hf_cutoff_hz, kPositive);
-    sim.metrics.settling_band =
-        r.Number("settling_band", sim.metrics.settling_band, Open(0.0, 1.0));
+    using M = decltype(sim.metrics);
+    r.Fields(sim.metrics, Field{"hf_cutoff_hz", &M::hf_cutoff_hz, kPositive},
+             Field{"settling_band", &M::settling_band, Open(0.0, 1.0)});
     sim.metrics.windows = ReadWindows(r, sim.duration);
     r.Finish();
   }
   {
     Reader r = root.Sub("output");
-    s.output.directory = r.String("directory", s.output.directory);
-    s.output.csv = r.Bool("csv", s.output.csv);
-    s.output.plot = r.Bool("plot", s.output.plot);
+    using O = OutputOptions;
+    r.Fields(s.output, Field{"directory", &O::directory}, Field{"csv", &O::csv},
+             Field{"plot", &O::plot});
     sim.log_every = static_cast<int>(r.Integer("log_every", sim.log_every, 1, 1000000));
-    s.output.memory_limit_mib = r.Number("memory_limit_mib", s.output.memory_limit_mib, kPositive);
+    r.Fields(s.output, Field{"memory_limit_mib", &O::memory_limit_mib, kPositive});
     r.Finish();
   }
   sim.keep_log = s.output.csv;
