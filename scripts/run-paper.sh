@@ -8,4 +8,15 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release --target quadsmc_cli
-./build/release/app/quadsmc run scenarios/paper.toml "$@"
+# quadsmc exits 3 when a flight diverged, all outputs still written. In the paper's comparison
+# that is the expected result (CSMC with the Table 2 gains leaves the position bound at 48.02 s,
+# as SPEC §12 predicts), so the job itself succeeded: say so and exit 0. Any other failure
+# (exit 1 or 2: nothing or not everything written) is the job's failure.
+status=0
+./build/release/app/quadsmc run scenarios/paper.toml "$@" || status=$?
+if [ "$status" -eq 3 ]; then
+  echo "run-paper: a flight diverged (reported above, its data kept): a result of the comparison," \
+       "not a failure of the job; the outputs are complete."
+  exit 0
+fi
+exit "$status"
