@@ -1,7 +1,5 @@
 #include "output_writers.hpp"
 
-#include <unistd.h>
-
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
 #include <array>
@@ -52,41 +50,6 @@ std::string ShortestDouble(double v) {
   char buf[32];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
-}
-
-void WriteFileAtomically(const std::filesystem::path& dir, const std::string& name,
-                         const std::function<bool(std::FILE*)>& write) {
-  const std::filesystem::path final_path = dir / name;
-  const std::filesystem::path tmp = dir / ("." + name + ".tmp-" + std::to_string(::getpid()));
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (f == nullptr) throw IoError("cannot write " + tmp.string() + ": " + std::strerror(errno));
-    const bool ok = write(f);
-    // No fsync: the rename makes a file appear whole or not at all to any reader, even if the
-    // process is killed; surviving a power cut is not promised (outputs can be regenerated), and
-    // fsync of the three CSVs tripled the run's wall time (docs/performance.md).
-    const bool flushed = std::fflush(f) == 0;
-    const bool closed = std::fclose(f) == 0;
-    if (!ok || !flushed || !closed) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw IoError("cannot write " + tmp.string() + ": " + std::strerror(errno));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, final_path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw IoError("cannot rename " + tmp.string() + " to " + final_path.string() + ": " +
-                  ec.message());
-  }
-}
-
-void WriteFileAtomically(const std::filesystem::path& dir, const std::string& name,
-                         std::string_view content) {
-  WriteFileAtomically(dir, name, [content](std::FILE* f) {
-    return std::fwrite(content.data(), 1, content.size(), f) == content.size();
-  });
 }
 
 bool WriteLogCsv(std::FILE* f, const RunResult& result) {

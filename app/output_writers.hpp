@@ -12,16 +12,14 @@
 #include <string_view>
 #include <vector>
 
+#include "quadsmc/scenario/atomic_file.hpp"
 #include "quadsmc/scenario/scenario.hpp"
 #include "quadsmc/simulation/simulation.hpp"
 
 namespace quadsmc::cli {
 
 /// An output file could not be written (exit code 1).
-class IoError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using scenario::IoError;
 
 /// One finished flight with its wall-clock time.
 struct RunRecord {
@@ -30,12 +28,8 @@ struct RunRecord {
   double wall_time_s = 0.0;
 };
 
-/// Writes dir/name through dir/.name.tmp-PID and a rename, so an interrupted run never
-/// leaves a file that looks whole; `write` returns false on a write error. Throws IoError.
-void WriteFileAtomically(const std::filesystem::path& dir, const std::string& name,
-                         const std::function<bool(std::FILE*)>& write);
-void WriteFileAtomically(const std::filesystem::path& dir, const std::string& name,
-                         std::string_view content);
+/// Writes dir/name through a temporary and a rename (quadsmc/scenario/atomic_file.hpp).
+using scenario::WriteFileAtomically;
 
 /// Shortest text that reads back as the same double ("nan", "inf", "-inf" when not finite).
 std::string ShortestDouble(double v);

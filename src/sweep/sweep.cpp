@@ -166,6 +166,7 @@ class JournalWriter {
 
 void WriteOutputs(const SweepPlan& plan, const Shard& shard, const fs::path& out,
                   const std::vector<SampleResult>& results, const SweepSummary& summary) {
+  using scenario::WriteFileAtomically;
   WriteFileAtomically(out, "samples.csv", SamplesCsv(plan.layout, results));
   WriteFileAtomically(out, "summary.json", SummaryJson(summary, plan.spec));
   WriteFileAtomically(out, kManifestName, SweepManifestJson(plan, shard, results.size()));
@@ -315,25 +316,6 @@ fs::path DefaultSweepDirectory(const SweepPlan& plan, const Shard& shard) {
   if (shard.count > 1)
     dir /= "shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count);
   return dir;
-}
-
-void WriteFileAtomically(const fs::path& dir, const std::string& name, std::string_view content) {
-  const fs::path tmp = dir / ("." + name + ".tmp-" + std::to_string(::getpid()));
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw SweepIoError("cannot write " + tmp.string());
-  const bool ok =
-      std::fwrite(content.data(), 1, content.size(), f) == content.size() && std::fflush(f) == 0;
-  const bool closed = std::fclose(f) == 0;
-  std::error_code ec;
-  if (!ok || !closed) {
-    fs::remove(tmp, ec);
-    throw SweepIoError("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, dir / name, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw SweepIoError("cannot rename " + tmp.string() + " to " + (dir / name).string());
-  }
 }
 
 SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options) {

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "quadsmc/scenario/atomic_file.hpp"
 #include "quadsmc/scenario/scenario.hpp"
 #include "quadsmc/sweep/results.hpp"
 #include "quadsmc/sweep/spec.hpp"
@@ -31,11 +32,9 @@ class SweepUsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// A file could not be read or written. Exit code 1.
-class SweepIoError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// A file could not be read or written. Exit code 1. The error of the shared atomic writer
+/// (quadsmc/scenario/atomic_file.hpp), so every output failure is one type.
+using SweepIoError = scenario::IoError;
 
 /// Everything a sweep needs, derived once from the scenario file's text.
 struct SweepPlan {
@@ -129,9 +128,5 @@ std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::ui
 
 /// The default output folder: out/<scenario name>-sweep (a shard: .../shard-<i>-of-<N>).
 std::filesystem::path DefaultSweepDirectory(const SweepPlan& plan, const Shard& shard);
-
-/// Writes `content` to dir/name through a temporary file and a rename. Throws SweepIoError.
-void WriteFileAtomically(const std::filesystem::path& dir, const std::string& name,
-                         std::string_view content);
 
 }  // namespace quadsmc::sweep
