@@ -38,7 +38,9 @@ std::array<double, 3> WeightedQuantiles(const std::vector<double>& values,
   for (const std::uint32_t j : order) n += counts[j];
   std::array<double, 3> out = {kNan, kNan, kNan};
   if (n == 0) return out;
-  // Ranks needed: floor(h) and floor(h) + 1 per level (ascending, since the levels are).
+  // Ranks needed: floor(h) and floor(h) + 1 per level. They are not ascending when two levels
+  // share floor(h) (n <= 3: for n = 2 every level needs ranks 0 and 1), so the pass visits them
+  // in rank order (`by_rank`).
   std::array<std::uint64_t, 6> ranks{};
   std::array<double, 3> frac{};
   for (std::size_t l = 0; l < kLevels.size(); ++l) {
@@ -48,12 +50,17 @@ std::array<double, 3> WeightedQuantiles(const std::vector<double>& values,
     ranks[2 * l] = static_cast<std::uint64_t>(lo);
     ranks[2 * l + 1] = std::min(n - 1, ranks[2 * l] + 1);
   }
+  std::array<std::size_t, 6> by_rank{};
+  std::iota(by_rank.begin(), by_rank.end(), std::size_t{0});
+  std::stable_sort(by_rank.begin(), by_rank.end(),
+                   [&ranks](std::size_t x, std::size_t y) { return ranks[x] < ranks[y]; });
   std::array<double, 6> at{};
   std::size_t next = 0;
   std::uint64_t cumulative = 0;
   for (std::size_t t = 0; t < order.size() && next < ranks.size(); ++t) {
     cumulative += counts[order[t]];
-    while (next < ranks.size() && ranks[next] < cumulative) at[next++] = values[order[t]];
+    while (next < ranks.size() && ranks[by_rank[next]] < cumulative)
+      at[by_rank[next++]] = values[order[t]];
   }
   for (std::size_t l = 0; l < kLevels.size(); ++l)
     out[l] = at[2 * l] + frac[l] * (at[2 * l + 1] - at[2 * l]);

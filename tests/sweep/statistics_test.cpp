@@ -63,6 +63,25 @@ TEST(Summarize, QuantilesUseTheCompletedRunsOnly) {
   EXPECT_TRUE(std::isnan(a.median.ci_low)) << "no bootstrap asked for";
 }
 
+TEST(Summarize, QuantilesOfTwoAndThreeValuesAreType7) {
+  // Levels that share floor(h) (n <= 3) once read the wrong order statistic: the median of
+  // {1, 2} came out as 2. Expected values by hand from x[floor h] + frac(h) (x[floor h + 1] -
+  // x[floor h]), h = (n - 1) q.
+  Fixture two;
+  two.Add(true, 2.0, true, 30.0);
+  two.Add(true, 1.0, true, 10.0);
+  const MetricSummary& a2 = two.Run().controllers[0].metrics[0];
+  EXPECT_DOUBLE_EQ(a2.p5.value, 1.05);
+  EXPECT_DOUBLE_EQ(a2.median.value, 1.5);
+  EXPECT_DOUBLE_EQ(a2.p95.value, 1.95);
+  Fixture three;
+  for (double v : {30.0, 10.0, 20.0}) three.Add(true, v, false, 0.0);
+  const MetricSummary& a3 = three.Run().controllers[0].metrics[0];
+  EXPECT_DOUBLE_EQ(a3.p5.value, 11.0);  // h = 0.1
+  EXPECT_DOUBLE_EQ(a3.median.value, 20.0);
+  EXPECT_DOUBLE_EQ(a3.p95.value, 29.0);  // h = 1.9
+}
+
 TEST(Summarize, CompletionRateHasTheWilsonInterval) {
   Fixture f;
   for (int i = 0; i < 10; ++i) f.Add(true, 1.0, i < 8, 1.0);
