@@ -84,6 +84,11 @@ struct Field {
   M T::*member;
   Domain domain = kFinite;
 };
+// Deduction guides: clang before 17 does not deduce an aggregate's template arguments (P1816).
+template <class T, class M>
+Field(std::string_view, M T::*) -> Field<T, M>;
+template <class T, class M>
+Field(std::string_view, M T::*, Domain) -> Field<T, M>;
 
 const toml::table& EmptyTable() {
   static const toml::table empty;
