@@ -50,8 +50,7 @@ int Main(int argc, char** argv) {
       ->delimiter(',');
   run_cmd->add_option("-s,--set", run.overrides,
                       "override a scenario key: key.path=value (repeatable; same validation)");
-  run_cmd->add_flag("--no-plot", run.no_plot, "do not draw figures");
-  run_cmd->add_option("--python", run.python, "Python interpreter for the figures");
+  AddPlotOptions(*run_cmd, run.no_plot, run.python);
   run_cmd->footer(kExitCodes);
 
   std::string check_file;
@@ -76,9 +75,15 @@ int Main(int argc, char** argv) {
   eq_cmd->add_option("-s,--set", eq_overrides, "override a scenario key: key.path=value");
 
   std::string plot_dir, plot_python;
-  CLI::App* plot_cmd =
-      app.add_subcommand("plot", "Draw the figures and the report of an existing output folder.");
-  plot_cmd->add_option("OUTDIR", plot_dir, "output folder of quadsmc run")->required();
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot",
+      "Draw the figures (and, for a run, the report) of an existing output folder of quadsmc "
+      "run, sweep or merge.");
+  plot_cmd
+      ->add_option("OUTDIR", plot_dir,
+                   "output folder of quadsmc run, or of quadsmc sweep / merge "
+                   "(samples.csv and summary.json)")
+      ->required();
   plot_cmd->add_option("--python", plot_python,
                        "Python interpreter (default: found at build "
                        "time, or $QUADSMC_PYTHON)");
@@ -139,7 +144,7 @@ int Main(int argc, char** argv) {
     std::error_code ec;
     if (!std::filesystem::is_directory(plot_dir, ec)) {
       std::cerr << "quadsmc: plot: '" << plot_dir << "' is not a folder (expected the output of "
-                << "quadsmc run)\n";
+                << "quadsmc run, sweep or merge)\n";
       return kExitUsage;
     }
     const PlotOutcome p = RunPlotStep(plot_dir, plot_python, quiet);

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "plot_step.hpp"
 #include "quadsmc/sweep/sweep.hpp"
 
 namespace quadsmc::cli {
@@ -16,6 +17,7 @@ CLI::App* AddMergeCommand(CLI::App& app, MergeCommandOptions& o) {
   cmd->add_option("DIR", o.dirs, "shard output folders (each with sweep.json and samples.csv)")
       ->required();
   cmd->add_option("-o,--out", o.out_dir, "output folder (default out/<scenario name>-sweep)");
+  AddPlotOptions(*cmd, o.no_plot, o.python);
   cmd->footer(
       "Exit codes: 0 merged; 2 the folders are not the complete, disjoint shards of one sweep; "
       "1 anything else (an I/O error, for instance).");
@@ -37,6 +39,8 @@ int MergeCommand(const MergeCommandOptions& o, std::ostream& out, std::ostream& 
           << r.results.size() << " samples) into " << target.string()
           << "/{samples.csv, summary.json, sweep.json}\n";
     }
+    out.flush();
+    PlotOutputFolder(target, !o.no_plot && plan.base.output.plot, o.python, o.quiet, o.json, err);
     return 0;
   } catch (const scenario::ScenarioError& e) {
     err << "quadsmc: merge: " << e.what() << "\n";

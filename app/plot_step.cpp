@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <ostream>
 #include <vector>
 
 #include "build_info.hpp"
@@ -85,22 +86,45 @@ PlotOutcome RunPlotStep(const std::filesystem::path& outdir, const std::string& 
     if (errno != EINTR) break;
   }
   o.exit_code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
+  // A run folder gets a report as well; a sweep folder (samples.csv, summary.json) figures only.
+  std::error_code ec;
+  const bool report = std::filesystem::exists(outdir / "report.md", ec);
   if (o.exit_code == 0) {
     o.status = PlotOutcome::Status::kWritten;
-    o.message = "figures and report written to " + (outdir / "figures").string() + " and " +
-                (outdir / "report.html").string();
+    o.message = "figures " + std::string(report ? "and report " : "") + "written to " +
+                (outdir / "figures").string() +
+                (report ? " and " + (outdir / "report.html").string() : std::string());
   } else if (o.exit_code == kScriptNoMatplotlib) {
     o.status = PlotOutcome::Status::kNoMatplotlib;
-    o.message = "figures skipped: '" + o.python +
-                "' cannot import matplotlib (report.md written "
-                "without figures); " +
-                SkipHint(outdir);
+    o.message = "figures skipped: '" + o.python + "' cannot import matplotlib" +
+                (report ? " (report.md written without figures)" : "") + "; " + SkipHint(outdir);
   } else {
     o.status = PlotOutcome::Status::kFailed;
     o.message = "plotting failed: '" + o.python + " " + script + " " + outdir.string() +
                 "' exited with code " + std::to_string(o.exit_code);
   }
   return o;
+}
+
+void AddPlotOptions(CLI::App& command, bool& no_plot, std::string& python) {
+  command.add_flag("--no-plot", no_plot, "do not draw figures");
+  command.add_option("--python", python, "Python interpreter for the figures");
+}
+
+std::string PlotOutputFolder(const std::filesystem::path& outdir, bool enabled,
+                             const std::string& python_option, bool quiet, bool json,
+                             std::ostream& err) {
+  if (!enabled) return "disabled";
+  const PlotOutcome p = RunPlotStep(outdir, python_option, quiet || json);
+  if (!quiet || p.status == PlotOutcome::Status::kFailed) err << "quadsmc: " << p.message << "\n";
+  switch (p.status) {
+    case PlotOutcome::Status::kWritten:
+      return "written";
+    case PlotOutcome::Status::kFailed:
+      return "failed";
+    default:
+      return "skipped";
+  }
 }
 
 }  // namespace quadsmc::cli

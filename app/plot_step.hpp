@@ -1,8 +1,11 @@
 #pragma once
-/// @file The plotting step (issue 4): `quadsmc run` and `quadsmc plot OUTDIR` call
-/// tools/plot/quadsmc_plot.py with a Python that can import matplotlib.
+/// @file The plotting step (issue 4): `quadsmc run`, `quadsmc sweep`, `quadsmc merge` and
+/// `quadsmc plot OUTDIR` call tools/plot/quadsmc_plot.py with a Python that can import
+/// matplotlib. The script tells a run folder from a sweep folder itself.
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
+#include <iosfwd>
 #include <string>
 
 namespace quadsmc::cli {
@@ -29,5 +32,17 @@ std::string PlotScript();
 /// Runs `PYTHON SCRIPT OUTDIR [--quiet]` (no shell) and classifies the result.
 PlotOutcome RunPlotStep(const std::filesystem::path& outdir, const std::string& python_option,
                         bool quiet);
+
+/// Adds --no-plot and --python to a command that writes an output folder (run, sweep, merge).
+void AddPlotOptions(CLI::App& command, bool& no_plot, std::string& python);
+
+/// The plotting step at the end of a command that wrote `outdir`: nothing when !enabled
+/// (--no-plot, or `[output] plot = false`), else RunPlotStep, its message on `err` (unless
+/// `quiet`, but always when it failed). Returns the figures' state for a --json summary:
+/// "disabled", "written", "skipped" (no Python or no matplotlib) or "failed". Never changes the
+/// command's exit code: the outputs are written either way.
+std::string PlotOutputFolder(const std::filesystem::path& outdir, bool enabled,
+                             const std::string& python_option, bool quiet, bool json,
+                             std::ostream& err);
 
 }  // namespace quadsmc::cli

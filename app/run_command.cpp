@@ -370,15 +370,8 @@ int RunCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     out << ComparisonTable(s, runs) << "\noutputs written to " << dir.string() << "/\n";
     out.flush();
   }
-  std::string plot_state = "disabled";
-  if (!options.no_plot && s.output.plot) {
-    const PlotOutcome p = RunPlotStep(dir, options.python, options.quiet || options.json);
-    plot_state = p.status == PlotOutcome::Status::kWritten  ? "written"
-                 : p.status == PlotOutcome::Status::kFailed ? "failed"
-                                                            : "skipped";
-    if (!options.quiet || p.status == PlotOutcome::Status::kFailed)
-      err << "quadsmc: " << p.message << "\n";
-  }
+  const std::string plot_state = PlotOutputFolder(dir, !options.no_plot && s.output.plot,
+                                                  options.python, options.quiet, options.json, err);
   if (options.json) {
     json j;
     j["scenario"] = s.name;

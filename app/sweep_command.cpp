@@ -8,6 +8,7 @@
 #include <iostream>
 #include <thread>
 
+#include "plot_step.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/sweep/sweep.hpp"
 
@@ -44,6 +45,7 @@ CLI::App* AddSweepCommand(CLI::App& app, SweepCommandOptions& o) {
   cmd->add_option("-s,--set", o.overrides,
                   "override a scenario or sweep key: key.path=value (repeatable)");
   cmd->add_flag("--fsync", o.fsync, "fsync the journal after every sample (power-cut safety)");
+  AddPlotOptions(*cmd, o.no_plot, o.python);
   cmd->footer(
       "Exit codes: 0 the sweep finished (divergences are counted, not errors); 2 usage, scenario "
       "or sweep error (nothing run); 1 anything else (an I/O error, for instance). Run the same "
@@ -96,6 +98,9 @@ int SweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& 
       out << buf << "Wrote " << options.out.string()
           << "/{samples.csv, summary.json, sweep.json} (shard " << options.shard.Text() << ")\n";
     }
+    out.flush();
+    PlotOutputFolder(options.out, !o.no_plot && plan.base.output.plot, o.python, o.quiet, o.json,
+                     err);
     return 0;
   } catch (const scenario::ScenarioError& e) {
     err << "quadsmc: " << e.what() << "\n";

@@ -14,25 +14,17 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
+import cli_support  # noqa: E402
 import fixture  # noqa: E402
 import plotcheck  # noqa: E402
 
 
-class RenderedFixtureTest(unittest.TestCase, plotcheck.FigureChecks):
+class RenderedFixtureTest(cli_support.RenderedTwice, unittest.TestCase, plotcheck.FigureChecks):
     """One fixture folder rendered twice (in two copies) with every format."""
 
     @classmethod
-    def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp(prefix="quadsmc_plot_")
-        cls.a = os.path.join(cls.tmp, "a")
-        fixture.make_outdir(cls.a)
-        cls.b = os.path.join(cls.tmp, "b")
-        shutil.copytree(cls.a, cls.b)
-        cls.results = [plotcheck.run_plot(d) for d in (cls.a, cls.b)]
-
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.tmp, ignore_errors=True)
+    def make_outdir(cls, path: str):
+        fixture.make_outdir(path)
 
     def test_exit_code_zero(self):
         for r in self.results:

@@ -7,42 +7,26 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
-import subprocess
 import sys
-import tempfile
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, "..", "..", "tools", "plot"))
 
+import cli_support  # noqa: E402
 import plotcheck  # noqa: E402
 
-CLI = os.environ.get("QUADSMC_CLI", "")
-SCENARIO = os.environ.get("QUADSMC_SCENARIO", "")
 VERDICTS = ("reproduced", "not reproduced", "not applicable")
 
 
-@unittest.skipUnless(CLI and os.access(CLI, os.X_OK) and os.path.isfile(SCENARIO),
-                     "QUADSMC_CLI / QUADSMC_SCENARIO not set: the quadsmc CLI is not built")
-class RealRunTest(unittest.TestCase, plotcheck.FigureChecks):
+@cli_support.requires_cli
+class RealRunTest(cli_support.RenderedTwice, unittest.TestCase, plotcheck.FigureChecks):
     @classmethod
-    def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp(prefix="quadsmc_plot_real_")
-        cls.a = os.path.join(cls.tmp, "paper")
-        run = subprocess.run([CLI, "run", SCENARIO, "--out", cls.a, "--no-plot", "--quiet"],
-                             capture_output=True, text=True, timeout=600)
+    def make_outdir(cls, path: str):
         # 0: every run completed; 3: a run diverged (outputs still written).
-        if run.returncode not in (0, 3):
-            raise RuntimeError(f"quadsmc run failed ({run.returncode}): {run.stderr}")
-        cls.b = os.path.join(cls.tmp, "copy")
-        shutil.copytree(cls.a, cls.b)
-        cls.results = [plotcheck.run_plot(d) for d in (cls.a, cls.b)]
-
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.tmp, ignore_errors=True)
+        cli_support.run_cli_ok("run", cli_support.SCENARIO, "--out", path, "--no-plot",
+                               "--quiet", codes=(0, 3))
 
     def test_exit_code_zero(self):
         for r in self.results:

@@ -583,13 +583,14 @@ def save_atomic(fig, path: str, fmt: str):
             os.remove(tmp)
 
 
-def write_figures(plot: Plot, directory: str, formats=FORMATS) -> list:
-    """Draws every figure and saves it in each format; returns the paths written."""
+def save_figures(entries, draw, directory: str, formats) -> list:
+    """Draws each catalog entry (draw(entry) returns a Figure) under plot_style's settings and
+    saves it in each format (save_atomic); returns the paths written."""
     os.makedirs(directory, exist_ok=True)
     written = []
     with plt.rc_context(plot_style.rc_params()):
-        for spec in FIGURES:
-            fig = render(spec, plot)
+        for spec in entries:
+            fig = draw(spec)
             try:
                 for fmt in formats:
                     path = os.path.join(directory, f"{spec.name}.{fmt}")
@@ -598,3 +599,8 @@ def write_figures(plot: Plot, directory: str, formats=FORMATS) -> list:
             finally:
                 plt.close(fig)
     return written
+
+
+def write_figures(plot: Plot, directory: str, formats=FORMATS) -> list:
+    """Draws every figure of a run and saves it in each format; returns the paths written."""
+    return save_figures(FIGURES, lambda spec: render(spec, plot), directory, formats)

@@ -1,7 +1,8 @@
-"""Reading a quadsmc output folder: metrics.json, manifest.json and one CSV per controller.
+"""Reading a quadsmc output folder: metrics.json, manifest.json and one CSV per controller of a
+`quadsmc run`; samples.csv and summary.json of a `quadsmc sweep` (or merge, or shard) folder.
 
 The JSON readers use only the standard library, so the report (and the claims) can be written
-by an interpreter without numpy; load_series needs numpy.
+by an interpreter without numpy; load_series and load_samples need numpy.
 """
 
 from __future__ import annotations
@@ -10,7 +11,9 @@ import csv
 import json
 import math
 import os
+import re
 import warnings
+from dataclasses import dataclass
 
 
 class InputError(Exception):
@@ -39,11 +42,11 @@ CSV_COLUMNS = (
 )
 
 
-def read_json(path: str, required: bool) -> dict | None:
+def read_json(path: str, required: bool, producer: str = "quadsmc run") -> dict | None:
     """Parses a JSON object; None when the file is absent and not required."""
     if not os.path.exists(path):
         if required:
-            raise InputError(f"{path}: file not found (expected the output of `quadsmc run`)")
+            raise InputError(f"{path}: file not found (expected the output of `{producer}`)")
         return None
     try:
         with open(path, encoding="utf-8") as f:
@@ -157,3 +160,171 @@ def window(run: dict, name: str) -> dict | None:
 
 def disturbance_onset(metrics: dict) -> float | None:
     return number_or_none(metrics.get("disturbance_onset"))
+
+
+# ---------------------------------------------------------------------------------------------
+# Sweep folders (docs/sweeps.md, "Outputs")
+
+SAMPLES_CSV, SUMMARY_JSON = "samples.csv", "summary.json"
+REASONS = ("non_finite_state", "attitude_limit", "position_limit")
+# The numbers samples.csv holds: shortest round-trip text, or nan / inf (never "1_0", " 1").
+_NUMBER = re.compile(r"-?(inf|nan|(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)")
+
+
+def is_sweep_folder(outdir: str) -> bool:
+    """A folder of `quadsmc sweep` / `merge`: samples.csv or summary.json, and no metrics.json."""
+    def has(name):
+        return os.path.exists(os.path.join(outdir, name))
+
+    return not has("metrics.json") and (has(SAMPLES_CSV) or has(SUMMARY_JSON))
+
+
+def _need(obj: dict, key: str, kinds, where: str, what: str):
+    value = obj.get(key) if isinstance(obj, dict) else None
+    if not isinstance(value, kinds) or isinstance(value, bool):
+        raise InputError(f"{where}.{key} = {json.dumps(value)}, expected {what}")
+    return value
+
+
+def _count(obj: dict, key: str, where: str) -> int:
+    value = _need(obj, key, int, where, "a count (an integer >= 0)")
+    if value < 0:
+        raise InputError(f"{where}.{key} = {value}, expected a count (an integer >= 0)")
+    return value
+
+
+def load_sweep_summary(outdir: str) -> dict:
+    """summary.json, checked for the fields the sweep figures rely on."""
+    path = os.path.join(outdir, SUMMARY_JSON)
+    summary = read_json(path, required=True, producer="quadsmc sweep")
+    if _count(summary, "samples", path) == 0:
+        raise InputError(f"{path}: 'samples' = 0, expected at least one sample")
+    compare = _need(summary, "compare", list, path, "a list of metric names")
+    if not all(isinstance(m, str) and m for m in compare):
+        raise InputError(f"{path}.compare = {json.dumps(compare)}, expected metric names")
+    controllers = _need(summary, "controllers", list, path, "a non-empty list")
+    if not controllers:
+        raise InputError(f"{path}.controllers = [], expected a non-empty list")
+    seen = set()
+    for i, c in enumerate(controllers):
+        where = f"{path}: controllers[{i}]"
+        name = _need(c, "name", str, where, "a controller name")
+        if name in seen or not name:
+            raise InputError(f"{where}.name = {json.dumps(name)} appears twice or is empty")
+        seen.add(name)
+        for key in ("samples", "completed"):
+            _count(c, key, where)
+        ci = _need(c, "completion_rate_ci95", list, where, "[low, high]")
+        if len(ci) != 2 or any(number_or_none(v) is None for v in ci):
+            raise InputError(f"{where}.completion_rate_ci95 = {json.dumps(ci)}, expected [low, "
+                             "high]")
+        divergences = _need(c, "divergences", dict, where, "an object of counts")
+        for reason in REASONS:
+            _count(divergences, reason, f"{where}.divergences")
+        _need(c, "metrics", dict, where, "an object")
+    for i, p in enumerate(_need(summary, "paired", list, path, "a list")):
+        where = f"{path}: paired[{i}]"
+        for key in ("a", "b", "metric"):
+            _need(p, key, str, where, "a name")
+        for key in ("a_wins", "b_wins", "ties"):
+            _count(p, key, where)
+    return summary
+
+
+def _samples_rows(path: str, header_only: bool) -> list:
+    try:
+        with open(path, encoding="ascii", newline="") as f:
+            reader = csv.reader(f)
+            rows = [next(reader, [])] if header_only else list(reader)
+    except FileNotFoundError as e:
+        raise InputError(f"{path}: file not found (expected the output of `quadsmc sweep`)") \
+            from e
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        raise InputError(f"{path}: cannot read: {e}") from e
+    if not rows or not rows[0]:
+        raise InputError(f"{path}: empty file, expected a header row")
+    return rows
+
+
+def samples_header(outdir: str) -> list:
+    """The column names of samples.csv."""
+    return _samples_rows(os.path.join(outdir, SAMPLES_CSV), header_only=True)[0]
+
+
+@dataclass
+class SweepSamples:
+    """The columns of samples.csv the figures use (numpy arrays, one entry per row)."""
+
+    path: str
+    sample: object  # int64 sample indices
+    status: dict  # controller -> bool array, True where the run completed
+    reason: dict  # controller -> list of divergence reasons ("none" for a completed run)
+    values: dict  # (controller, metric) -> float64 array; nan where diverged or not existing
+
+
+def load_samples(outdir: str, controllers: list, metrics: list) -> SweepSamples:
+    """samples.csv: sample index, status, reason and the given metrics of each controller.
+
+    A diverged run's metric cell must be empty, a completed run's a number (`nan` when the
+    value does not exist); anything else is an InputError naming the line and the column.
+    """
+    import numpy as np
+
+    path = os.path.join(outdir, SAMPLES_CSV)
+    rows = _samples_rows(path, header_only=False)
+    header = rows[0]
+    column = {name: j for j, name in enumerate(header)}
+    wanted = ["sample"] + [f"{c}.{f}" for c in controllers for f in ("status", "reason")] + \
+        [f"{c}.{m}" for c in controllers for m in metrics]
+    missing = [name for name in wanted if name not in column]
+    if missing:
+        raise InputError(f"{path}: missing column(s) {', '.join(missing)}; expected the columns "
+                         "of docs/sweeps.md (samples.csv) for the controllers of summary.json")
+    body = rows[1:]
+    for line, row in enumerate(body, start=2):
+        if len(row) != len(header):
+            raise InputError(f"{path}: line {line}: {len(row)} values, header has "
+                             f"{len(header)} columns")
+
+    def cell(line, row, name):
+        return row[column[name]]
+
+    sample = []
+    for line, row in enumerate(body, start=2):
+        text = cell(line, row, "sample")
+        if not text.isdigit():
+            raise InputError(f"{path}: line {line}, column sample = {text!r}, expected a sample "
+                             "index (an integer >= 0)")
+        sample.append(int(text))
+    status, reason, values = {}, {}, {}
+    for c in controllers:
+        done = []
+        for line, row in enumerate(body, start=2):
+            text = cell(line, row, f"{c}.status")
+            if text not in ("completed", "diverged"):
+                raise InputError(f"{path}: line {line}, column {c}.status = {text!r}, expected "
+                                 "completed or diverged")
+            done.append(text == "completed")
+            why = cell(line, row, f"{c}.reason")
+            if why not in (("none",) if done[-1] else REASONS):
+                allowed = "none" if done[-1] else " or ".join(REASONS)
+                raise InputError(f"{path}: line {line}, column {c}.reason = {why!r}, expected "
+                                 f"{allowed} for a {text} run")
+        status[c] = np.array(done, dtype=bool)
+        reason[c] = [cell(line, row, f"{c}.reason") for line, row in enumerate(body, start=2)]
+        for m in metrics:
+            name = f"{c}.{m}"
+            out = np.full(len(body), np.nan)
+            for k, (line, row) in enumerate(enumerate(body, start=2)):
+                text = cell(line, row, name)
+                if not done[k]:
+                    if text != "":
+                        raise InputError(f"{path}: line {line}, column {name} = {text!r}, "
+                                         "expected an empty cell (the run diverged)")
+                    continue
+                if _NUMBER.fullmatch(text) is None:
+                    raise InputError(f"{path}: line {line}, column {name} = {text!r}, expected "
+                                     "a number (nan when the value does not exist)")
+                out[k] = float(text)
+            values[(c, m)] = out
+    return SweepSamples(path, np.array(sample, dtype=np.int64), status, reason, values)

@@ -1,9 +1,12 @@
 #!/usr/bin/python3
-"""Draw the figures and write the reproduction report of one `quadsmc run` output folder.
+"""Draw the figures (and the reproduction report) of one quadsmc output folder.
 
 usage: quadsmc_plot.py OUTDIR [--formats png,pdf,svg] [--zoom T0,T1] [--no-report] [--quiet]
 
-Writes OUTDIR/figures/<figure>.<format> and OUTDIR/report.md, OUTDIR/report.html.
+A `quadsmc run` folder (metrics.json): OUTDIR/figures/<figure>.<format> (default: every format)
+and OUTDIR/report.md, OUTDIR/report.html. A `quadsmc sweep` or `merge` folder (samples.csv and
+summary.json, no metrics.json): OUTDIR/figures/sweep_*.<format> (default: png; no report;
+sweep_figures.py).
 
 Exit codes:
   0  figures and report written
@@ -29,6 +32,7 @@ import report  # noqa: E402
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_NO_MATPLOTLIB = 0, 1, 2, 4
 ALL_FORMATS = ("png", "pdf", "svg")
+SWEEP_FORMATS = "png"  # a sweep folder's default (a run folder's: ALL_FORMATS)
 DEFAULT_ZOOM_LENGTH = 2.0  # [s]: fig6's zoom window, 30-32 s for the paper's scenario
 DEFAULT_HF_CUTOFF_HZ = 10.0  # the metrics' default (MetricsConfig::hf_cutoff_hz)
 
@@ -95,9 +99,11 @@ def build_parser() -> argparse.ArgumentParser:
                     "folder.",
         epilog="exit codes: 0 written; 1 unexpected failure; 2 usage or input error; "
                "4 matplotlib/numpy missing (report written without figures)")
-    p.add_argument("outdir", metavar="OUTDIR", help="output folder of `quadsmc run`")
-    p.add_argument("--formats", default=",".join(ALL_FORMATS),
-                   help="comma-separated figure formats (default: png,pdf,svg)")
+    p.add_argument("outdir", metavar="OUTDIR",
+                   help="output folder of `quadsmc run`, or of `quadsmc sweep` / `merge`")
+    p.add_argument("--formats", default=None,
+                   help="comma-separated figure formats (default: png,pdf,svg for a run, png "
+                        "for a sweep)")
     p.add_argument("--zoom", default=None, metavar="T0,T1",
                    help="fig6 zoom window [s] (default: the disturbance onset + 2 s, 30,32 for "
                         "the paper)")
@@ -106,12 +112,41 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def missing_plotting_library(error: ImportError) -> str:
+    return (f"figures skipped: {sys.executable} cannot import {error.name or 'matplotlib'}; "
+            "install python3-matplotlib (Debian) or run tools/plot/quadsmc_plot.py with an "
+            "interpreter that has matplotlib and numpy")
+
+
+def run_sweep(args, outdir: str) -> int:
+    """The figures of a sweep folder (sweep_figures.py); no report."""
+    formats = parse_formats(args.formats or SWEEP_FORMATS)
+    if args.zoom is not None:
+        raise UsageError(f"--zoom = {args.zoom!r}: applies to the time series of a `quadsmc run` "
+                         f"folder; {outdir} is a sweep folder")
+    outdir_io.load_sweep_summary(outdir)  # malformed input is exit 2 even without numpy
+    try:
+        import sweep_figures  # imports numpy and matplotlib
+    except ImportError as e:
+        print(f"quadsmc_plot: {missing_plotting_library(e)}", file=sys.stderr)
+        return EXIT_NO_MATPLOTLIB
+    data = sweep_figures.load(outdir)
+    directory = os.path.join(outdir, "figures")
+    written = sweep_figures.write_sweep_figures(data, directory, formats)
+    if not args.quiet:
+        print(f"figures: {directory} ({len(written) // len(formats)} sweep figures x "
+              f"{len(formats)} formats: {','.join(formats)})")
+    return EXIT_OK
+
+
 def run(argv) -> int:
     args = build_parser().parse_args(argv)  # exits with 2 on a usage error
-    formats = parse_formats(args.formats)
     outdir = args.outdir
     if not os.path.isdir(outdir):
         raise UsageError(f"OUTDIR = {outdir!r}: not a directory")
+    if outdir_io.is_sweep_folder(outdir):
+        return run_sweep(args, outdir)
+    formats = parse_formats(args.formats or ",".join(ALL_FORMATS))
     metrics = outdir_io.load_metrics(outdir)
     manifest = outdir_io.load_manifest(outdir)
     duration = outdir_io.number_or_none(metrics.get("duration"))
@@ -128,9 +163,7 @@ def run(argv) -> int:
     try:
         import figures  # imports numpy and matplotlib
     except ImportError as e:
-        note = (f"figures skipped: {sys.executable} cannot import {e.name or 'matplotlib'}; "
-                "install python3-matplotlib (Debian) or run tools/plot/quadsmc_plot.py with an "
-                "interpreter that has matplotlib and numpy")
+        note = missing_plotting_library(e)
         if not args.no_report:
             report.write_report(outdir, metrics, manifest, figure_specs, notes=[note])
         print(f"quadsmc_plot: {note}", file=sys.stderr)
