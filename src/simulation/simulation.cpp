@@ -250,6 +250,19 @@ struct Simulation::Impl {
     --log_countdown;
   }
 
+  /// The end of major step k at t, common to both timings: d(t_k), the row (metrics, log) and
+  /// the progress so far. Returns d(t_k), which stage 1 of the step reuses.
+  Vec6 RecordMajorStep(std::size_t k, double t, const VehicleMeasurement& m,
+                       const ReferenceSample& ref, const ControlOutput& out,
+                       const Model::Input& input, LogRow& row) {
+    const Vec6 d = disturbance.Evaluate(t);
+    FillRow(t, m, ref, out, input, d, row);
+    Record(row);
+    result.steps = k;
+    result.end_time = t;
+    return d;
+  }
+
   /// The trigonometry the controller needs at a state whose Euler angles' trig is `attitude`.
   ControllerTrig TrigFor(const EulerTrig& attitude, const ReferenceSample& ref) {
     ControllerTrig trig;
@@ -296,11 +309,7 @@ struct Simulation::Impl {
         control_countdown = hold;
       }
       --control_countdown;
-      d = disturbance.Evaluate(t);
-      FillRow(t, m, ref, out, input, d, row);
-      Record(row);
-      result.steps = k;
-      result.end_time = t;
+      d = RecordMajorStep(k, t, m, ref, out, input, row);
       if (k == n) break;
       first_stage = true;
       ExplicitRkStep<Tableau>(f, t, h, x, ws);
@@ -351,11 +360,7 @@ struct Simulation::Impl {
       major_trig = Model::TrigOf(xk);
       controller.Evaluate(t, m, TrigFor(major_trig, ref), ref, xa.template tail<kNumAxes>(), major);
       major_input = plant.PrepareInput(major.u);
-      d = disturbance.Evaluate(t);
-      FillRow(t, m, ref, major, major_input, d, row);
-      Record(row);
-      result.steps = k;
-      result.end_time = t;
+      d = RecordMajorStep(k, t, m, ref, major, major_input, row);
       if (k == n) break;
       controller.CommitDerivatives(t, major);
       first_stage = true;
