@@ -408,12 +408,21 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options) {
   };
   {
     std::unique_lock<std::mutex> lock(mu);
+    std::uint64_t reported = ~std::uint64_t{0};
     while (running > 0) {
       cv.wait_for(lock, std::chrono::milliseconds(500));
       const std::uint64_t n = finished_new;
       lock.unlock();
       report(n);
+      reported = n;
       lock.lock();
+    }
+    // The final count, also when the workers were done before the first report (a short or a
+    // wholly resumed sweep): a progress line always ends at done == total.
+    if (reported != finished_new) {
+      const std::uint64_t n = finished_new;
+      lock.unlock();
+      report(n);
     }
   }
   for (std::thread& t : pool) t.join();

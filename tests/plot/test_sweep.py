@@ -55,10 +55,13 @@ def completed_values(rows: list, controller: str, metric: str) -> list:
 
 
 def figure_bytes(folder: str) -> dict:
+    """{file name: SHA-256} of the figures (a short message when two folders differ)."""
+    import hashlib
+
     out = {}
     for name in sorted(os.listdir(os.path.join(folder, "figures"))):
         with open(os.path.join(folder, "figures", name), "rb") as f:
-            out[name] = f.read()
+            out[name] = hashlib.sha256(f.read()).hexdigest()
     return out
 
 
