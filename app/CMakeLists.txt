@@ -2,18 +2,18 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 
-# Build facts for manifest.json, fixed at configure time.
+# Build facts for manifest.json. The compiler, flags and build type are fixed at configure time;
+# the git commit (and whether tracked files differ from it) is read on every build by
+# git_commit.cmake, which rewrites generated/git_commit.cpp only when they change.
 find_package(Git QUIET)
-set(QUADSMC_GIT_COMMIT "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD
-                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE quadsmc_git_out OUTPUT_STRIP_TRAILING_WHITESPACE
-                  RESULT_VARIABLE quadsmc_git_rc ERROR_QUIET)
-  if(quadsmc_git_rc EQUAL 0 AND quadsmc_git_out)
-    set(QUADSMC_GIT_COMMIT "${quadsmc_git_out}")
-  endif()
-endif()
+set(quadsmc_git_source ${CMAKE_CURRENT_BINARY_DIR}/generated/git_commit.cpp)
+add_custom_target(quadsmc_git_commit
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                          -DOUTPUT=${quadsmc_git_source} -DGIT_EXECUTABLE=${GIT_EXECUTABLE}
+                          -P ${CMAKE_CURRENT_SOURCE_DIR}/git_commit.cmake
+                  BYPRODUCTS ${quadsmc_git_source}
+                  COMMENT "Reading the git commit of the source tree"
+                  VERBATIM)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" quadsmc_build_type_upper)
 string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${quadsmc_build_type_upper}}" QUADSMC_CXX_FLAGS)
 if(QUADSMC_SANITIZE)
@@ -35,12 +35,12 @@ endif()
 configure_file(build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.hpp @ONLY)
 
 set(quadsmc_cli_sources main.cpp run_command.cpp output_writers.cpp equations.cpp plot_step.cpp
-    list_command.cpp)
+    list_command.cpp ${quadsmc_git_source})
 set(QUADSMC_HAVE_STABILITY 0)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability_command.cpp AND TARGET quadsmc)
   file(GLOB quadsmc_stability_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/stability/*.cpp)
   if(quadsmc_stability_sources)
-    list(APPEND quadsmc_cli_sources stability_command.cpp)
+    list(APPEND quadsmc_cli_sources stability_command.cpp stability_cli.cpp)
     set(QUADSMC_HAVE_STABILITY 1)
   endif()
 endif()
@@ -54,6 +54,7 @@ endif()
 
 add_executable(quadsmc_cli ${quadsmc_cli_sources})
 set_target_properties(quadsmc_cli PROPERTIES OUTPUT_NAME quadsmc)
+add_dependencies(quadsmc_cli quadsmc_git_commit)
 target_include_directories(quadsmc_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(quadsmc_cli PRIVATE QUADSMC_HAVE_STABILITY=${QUADSMC_HAVE_STABILITY}

@@ -11,7 +11,7 @@
 #include "quadsmc/common/validation.hpp"
 #include "run_command.hpp"
 #if QUADSMC_HAVE_STABILITY
-#include "stability_command.hpp"
+#include "stability_cli.hpp"
 #endif
 #if QUADSMC_HAVE_SWEEP
 #include "merge_command.hpp"
@@ -32,8 +32,9 @@ int Main(int argc, char** argv) {
                "quadsmc"};
   app.footer(kExitCodes);
   app.require_subcommand(1);
-  app.set_version_flag(
-      "--version", std::string("quadsmc ") + build::kVersion + " (git " + build::kGitCommit + ")");
+  app.set_version_flag("--version", std::string("quadsmc ") + build::kVersion + " (git " +
+                                        build::kGitCommit +
+                                        (build::kGitDirty ? ", with uncommitted changes)" : ")"));
   bool quiet = false, json = false;
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.add_flag("--json", json, "machine-readable summary on stdout");
@@ -89,13 +90,8 @@ int Main(int argc, char** argv) {
                        "time, or $QUADSMC_PYTHON)");
 
 #if QUADSMC_HAVE_STABILITY
-  std::string stab_file;
-  std::vector<std::string> stab_overrides;
-  CLI::App* stab_cmd = app.add_subcommand(
-      "stability",
-      "Stability analysis of the scenario's controllers (SPEC §8, docs/stability.md).");
-  stab_cmd->add_option("FILE", stab_file, "scenario file")->required();
-  stab_cmd->add_option("-s,--set", stab_overrides, "override a scenario key: key.path=value");
+  StabilityCommandOptions stab_opts;
+  CLI::App* stab_cmd = AddStabilityCommand(app, stab_opts);
 #endif
 
 #if QUADSMC_HAVE_SWEEP
@@ -163,16 +159,8 @@ int Main(int argc, char** argv) {
   }
 #if QUADSMC_HAVE_STABILITY
   if (*stab_cmd) {
-    try {
-      const sc::Scenario s = sc::LoadScenario(stab_file, stab_overrides);
-      return RunStabilityCommand(s.simulation, s.controllers, json, std::cout);
-    } catch (const sc::ScenarioError& e) {
-      std::cerr << "quadsmc: " << e.what() << "\n";
-      return kExitUsage;
-    } catch (const quadsmc::ValidationError& e) {
-      std::cerr << "quadsmc: " << stab_file << ": error: " << e.what() << "\n";
-      return kExitUsage;
-    }
+    stab_opts.json = json;
+    return StabilityCommand(stab_opts, std::cout, std::cerr);
   }
 #endif
 #if QUADSMC_HAVE_SWEEP

@@ -264,8 +264,8 @@ void WriteStabilityJson(const stability::StabilityReport& report, std::ostream& 
 
 int RunStabilityCommand(const quadsmc::SimulationConfig& sim,
                         const std::vector<quadsmc::ControllerConfig>& controllers, bool json_output,
-                        std::ostream& out) {
-  const stability::StabilityReport report = stability::AnalyzeStability(sim, controllers);
+                        std::ostream& out, const stability::StabilityOptions& options) {
+  const stability::StabilityReport report = stability::AnalyzeStability(sim, controllers, options);
   if (json_output) {
     WriteStabilityJson(report, out);
   } else {

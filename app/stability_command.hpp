@@ -11,12 +11,12 @@
 
 namespace quadsmc::cli {
 
-/// Runs stability::AnalyzeStability on the scenario and writes the readable tables (or, with
-/// `json`, one JSON document) to `out`. Returns 0. Invalid configurations throw ValidationError
-/// (the CLI's top-level handler reports it).
+/// Runs stability::AnalyzeStability with `options` on the scenario and writes the readable tables
+/// (or, with `json`, one JSON document) to `out`. Returns 0. Invalid configurations throw
+/// ValidationError (the CLI's top-level handler reports it).
 int RunStabilityCommand(const quadsmc::SimulationConfig& sim,
                         const std::vector<quadsmc::ControllerConfig>& controllers, bool json,
-                        std::ostream& out);
+                        std::ostream& out, const stability::StabilityOptions& options = {});
 
 /// The readable tables of a report (what RunStabilityCommand prints without --json).
 void WriteStabilityText(const stability::StabilityReport& report, std::ostream& out);

@@ -7,6 +7,7 @@
 #include "internal.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/scenario/names.hpp"
+#include "quadsmc/scenario/number_domain.hpp"
 
 namespace quadsmc::scenario {
 namespace {
@@ -14,59 +15,7 @@ namespace {
 using detail::MakeError;
 using detail::ValueText;
 
-/// The set a number must lie in; every number must also be finite (no nan or inf anywhere).
-struct Domain {
-  enum Kind {
-    kFinite,
-    kPositive,
-    kNonNegative,
-    kOpen,
-    kClosed,
-    kGreater,
-    kLeftOpen
-  } kind = kFinite;
-  double lo = 0.0, hi = 0.0;
-
-  bool Contains(double v) const {
-    if (!std::isfinite(v)) return false;
-    switch (kind) {
-      case kFinite:
-        return true;
-      case kPositive:
-        return v > 0.0;
-      case kNonNegative:
-        return v >= 0.0;
-      case kOpen:
-        return v > lo && v < hi;
-      case kClosed:
-        return v >= lo && v <= hi;
-      case kGreater:
-        return v > lo;
-      case kLeftOpen:
-        return v > lo && v <= hi;
-    }
-    return false;
-  }
-  std::string Describe() const {
-    switch (kind) {
-      case kFinite:
-        return "a finite number";
-      case kPositive:
-        return "finite and > 0";
-      case kNonNegative:
-        return "finite and >= 0";
-      case kOpen:
-        return "in the open interval (" + FormatDouble(lo) + ", " + FormatDouble(hi) + ")";
-      case kClosed:
-        return "in [" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]";
-      case kGreater:
-        return "finite and > " + FormatDouble(lo);
-      case kLeftOpen:
-        return "in (" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]";
-    }
-    return "";
-  }
-};
+using Domain = NumberDomain;  // the set a number must lie in (every number is finite)
 constexpr Domain kFinite{Domain::kFinite};
 constexpr Domain kPositive{Domain::kPositive};
 constexpr Domain kNonNegative{Domain::kNonNegative};
