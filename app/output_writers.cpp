@@ -216,6 +216,7 @@ json ManifestJson(const scenario::Scenario& s, const std::vector<RunRecord>& run
   json m;
   m["quadsmc_version"] = build::kVersion;
   m["git_commit"] = build::kGitCommit;
+  m["git_dirty"] = build::kGitDirty;  // tracked files differed from git_commit at build time
   m["compiler"] = {{"id", build::kCompilerId},
                    {"version", build::kCompilerVersion},
                    {"flags", build::kCxxFlags},

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "quadsmc/integration/explicit_rk.hpp"
+
 namespace quadsmc::cli {
 
 namespace {
@@ -255,8 +257,25 @@ void WriteStabilityJson(const stability::StabilityReport& report, std::ostream& 
          {"statements", c.statements},
          {"channels", channels}});
   }
+  const stability::StabilityOptions& o = report.options;
+  const json settings = {
+      {"horizon", Num(o.reduced.horizon)},
+      {"step", Num(o.reduced.step)},
+      {"min_step", Num(o.reduced.min_step)},
+      {"max_steps", Num(o.reduced.max_steps)},
+      {"integrator", std::string(IntegratorName(o.reduced.integrator))},
+      {"tolerance_x1", Num(o.reduced.tolerance_x1)},
+      {"tolerance_x2", Num(o.reduced.tolerance_x2)},
+      {"min_dwell", Num(o.reduced.min_dwell)},
+      {"dwell_factor", Num(o.reduced.dwell_factor)},
+      {"reaching_tolerance", Num(o.reaching_tolerance)},
+      {"delta1", Num(o.delta1)},
+      {"reduced_form",
+       o.reduced_form == stability::ReducedSystemForm::kSpec ? "spec" : "paper-literal"},
+      {"closed_loop", o.run_closed_loop}};
   const json doc = {{"analysis", "stability"},
                     {"spec", "SPEC §8, §13 item 28"},
+                    {"settings", settings},
                     {"notes", report.notes},
                     {"controllers", controllers}};
   out << doc.dump(2) << "\n";

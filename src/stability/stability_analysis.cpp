@@ -236,6 +236,7 @@ StabilityReport AnalyzeStability(const SimulationConfig& sim,
   for (const auto& c : controllers) c.Validate();
 
   StabilityReport report;
+  report.options = options;
   report.notes = {
       "T(x0) = 2 V^{1/2}(x0)/sigma is the Moreno-Osorio bound of the reduced system with the "
       "gains frozen at the stated point: a nominal, conservative estimate (SPEC §8 item 7).",

@@ -53,6 +53,10 @@ TEST(BuildInfo, ManifestGitCommitIsTheCheckoutsHead) {
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_EQ(v.out.rfind("quadsmc ", 0), 0u) << v.out;
   EXPECT_NE(v.out.find(" (git " + *head), std::string::npos) << v.out;
+  // The manifest and --version tell the same build fact.
+  ASSERT_TRUE(m["git_dirty"].is_boolean()) << m.dump();
+  EXPECT_EQ(m["git_dirty"].get<bool>(), v.out.find("with uncommitted changes") != std::string::npos)
+      << v.out;
 }
 
 }  // namespace

@@ -148,6 +148,14 @@ TEST(StabilityOptions, TolerancesAndClosedLoopOptionReachTheAnalysis) {
     EXPECT_TRUE(c["run_status"].is_null());
     for (const json& ch : c["channels"]) EXPECT_TRUE(ch["closed_loop"].is_null());
   }
+  // The report says how it was made: the options given, the defaults for the others.
+  const json& s = j["settings"];
+  EXPECT_EQ(s["horizon"].get<double>(), 5.0) << s.dump();
+  EXPECT_EQ(s["tolerance_x1"].get<double>(), 0.02);
+  EXPECT_EQ(s["tolerance_x2"].get<double>(), 0.2);
+  EXPECT_EQ(s["closed_loop"].get<bool>(), false);
+  EXPECT_EQ(s["integrator"].get<std::string>(), "euler");
+  EXPECT_EQ(s["reduced_form"].get<std::string>(), "spec");
 }
 
 TEST(StabilityOptions, IntegratorOptionChangesTheReducedRunsOnly) {

@@ -118,6 +118,7 @@ struct StabilityOptions {
 };
 
 struct StabilityReport {
+  StabilityOptions options;  ///< the settings the analysis ran with (reported with its results)
   std::vector<ControllerReport> controllers;
   std::vector<std::string> notes;  ///< caveats that hold for the whole analysis
 };
