@@ -2,7 +2,7 @@
 # Instructions per paper flight, counted by valgrind's callgrind: unlike time, the count does not
 # depend on what else the machine is doing, so it compares two versions of the step loop exactly.
 # Counts Simulation::Execute (the 12,000 steps: controller, ODE3, log, online metrics) of one
-# flight per controller, and the share spent inside glibc's libm (docs/performance.md).
+# flight per controller, and the share spent inside glibc's libm and libmvec (docs/performance.md).
 #
 #   bench/instructions.sh [path/to/quadsmc_bench]     (default build/bench/bench/quadsmc_bench)
 set -euo pipefail
@@ -25,7 +25,7 @@ for law in 0 1 2; do
 print(round(b["steps_per_s"] / b["items_per_second"]))')
     callgrind_annotate "$out" 2>/dev/null | awk -v law="$law" -v withlog="$log" -v steps="$steps" '
       /PROGRAM TOTALS/ { gsub(",", "", $1); total = $1 }
-      /math\/|libm\.so/ { gsub(",", "", $1); libm += $1 }
+      /math\/|libm\.so|libmvec|svml/ { gsub(",", "", $1); libm += $1 }
       END {
         name = law == 0 ? "csmc" : law == 1 ? "sosmc" : "asosmc"
         printf "%-8s %-6s %14d %10.0f %14.0f %7.1f%%\n", name, withlog ? "yes" : "no", total,
