@@ -70,13 +70,15 @@ TEST(Summarize, QuantilesOfTwoAndThreeValuesAreType7) {
   Fixture two;
   two.Add(true, 2.0, true, 30.0);
   two.Add(true, 1.0, true, 10.0);
-  const MetricSummary& a2 = two.Run().controllers[0].metrics[0];
+  const SweepSummary s2 = two.Run();  // kept: a reference into the temporary would dangle
+  const MetricSummary& a2 = s2.controllers[0].metrics[0];
   EXPECT_DOUBLE_EQ(a2.p5.value, 1.05);
   EXPECT_DOUBLE_EQ(a2.median.value, 1.5);
   EXPECT_DOUBLE_EQ(a2.p95.value, 1.95);
   Fixture three;
   for (double v : {30.0, 10.0, 20.0}) three.Add(true, v, false, 0.0);
-  const MetricSummary& a3 = three.Run().controllers[0].metrics[0];
+  const SweepSummary s3 = three.Run();
+  const MetricSummary& a3 = s3.controllers[0].metrics[0];
   EXPECT_DOUBLE_EQ(a3.p5.value, 11.0);  // h = 0.1
   EXPECT_DOUBLE_EQ(a3.median.value, 20.0);
   EXPECT_DOUBLE_EQ(a3.p95.value, 29.0);  // h = 1.9
