@@ -1,6 +1,7 @@
 // `quadsmc stability`: options and command (docs/stability.md, "Options").
 #include "stability_cli.hpp"
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +16,10 @@
 
 namespace quadsmc::cli {
 namespace {
+
+/// The values of --reduced-form, spelled by stability::ReducedSystemFormName.
+constexpr std::array kReducedForms = {stability::ReducedSystemForm::kSpec,
+                                      stability::ReducedSystemForm::kPaperLiteral};
 
 /// Accepts the text of a number in `range`; the message CLI11 prints after "--option: " names
 /// the value and the range.
@@ -93,11 +98,14 @@ CLI::App* AddStabilityCommand(CLI::App& app, StabilityCommandOptions& o) {
   cmd->add_option("--integrator", o.integrator, "integrator of the reduced-system runs")
       ->capture_default_str()
       ->check(CLI::IsMember(integrators));
+  std::vector<std::string> reduced_forms;
+  for (const auto f : kReducedForms)
+    reduced_forms.emplace_back(stability::ReducedSystemFormName(f));
   cmd->add_option("--reduced-form", o.reduced_form,
                   "reduced system of the ASOSMC certificate: spec (b = k3 mu2) or paper-literal "
                   "(b = mu2, Eq. 12 as printed; SPEC §13 item 28)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"spec", "paper-literal"}));
+      ->check(CLI::IsMember(reduced_forms));
   cmd->add_flag("--no-closed-loop", o.no_closed_loop,
                 "skip the closed-loop runs and their reaching times");
   cmd->footer(
@@ -116,9 +124,8 @@ int StabilityCommand(const StabilityCommandOptions& o, std::ostream& out, std::o
   }
   analysis.run_closed_loop = analysis.run_closed_loop && !o.no_closed_loop;
   analysis.reduced.integrator = *scenario::EnumFromName<IntegratorKind>(o.integrator);
-  analysis.reduced_form = o.reduced_form == "paper-literal"
-                              ? stability::ReducedSystemForm::kPaperLiteral
-                              : stability::ReducedSystemForm::kSpec;
+  for (const auto f : kReducedForms)
+    if (o.reduced_form == stability::ReducedSystemFormName(f)) analysis.reduced_form = f;
   try {
     const scenario::Scenario s = scenario::LoadScenario(o.file, o.overrides);
     return RunStabilityCommand(s.simulation, s.controllers, o.json, out, analysis);

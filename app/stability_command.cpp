@@ -270,8 +270,7 @@ void WriteStabilityJson(const stability::StabilityReport& report, std::ostream& 
       {"dwell_factor", Num(o.reduced.dwell_factor)},
       {"reaching_tolerance", Num(o.reaching_tolerance)},
       {"delta1", Num(o.delta1)},
-      {"reduced_form",
-       o.reduced_form == stability::ReducedSystemForm::kSpec ? "spec" : "paper-literal"},
+      {"reduced_form", std::string(stability::ReducedSystemFormName(o.reduced_form))},
       {"closed_loop", o.run_closed_loop}};
   const json doc = {{"analysis", "stability"},
                     {"spec", "SPEC §8, §13 item 28"},

@@ -68,9 +68,14 @@ class Buffers {
 
 /// FFTW_ESTIMATE: the plan is chosen by heuristics, without timing trial runs, so the same
 /// length gets the same algorithm (and the same rounding) in every run on this machine.
+/// The caller holds PlannerMutex().
+fftw_plan NewPlan(std::size_t n, const Buffers& b) {
+  return fftw_plan_dft_r2c_1d(static_cast<int>(n), b.in(), b.out(), FFTW_ESTIMATE);
+}
+
 fftw_plan MakePlan(std::size_t n, const Buffers& b) {
   const std::lock_guard<std::mutex> lock(PlannerMutex());
-  return fftw_plan_dft_r2c_1d(static_cast<int>(n), b.in(), b.out(), FFTW_ESTIMATE);
+  return NewPlan(n, b);
 }
 
 /// The plan for length n: made on first use and kept for the process up to N = 2^kMaxCachedLog2;
@@ -81,7 +86,7 @@ fftw_plan CachedPlan(std::size_t n, const Buffers& b) {
   static std::array<fftw_plan, kMaxCachedLog2 + 1> plans{};
   const std::lock_guard<std::mutex> lock(PlannerMutex());
   fftw_plan& p = plans[static_cast<std::size_t>(Log2(n))];
-  if (p == nullptr) p = fftw_plan_dft_r2c_1d(static_cast<int>(n), b.in(), b.out(), FFTW_ESTIMATE);
+  if (p == nullptr) p = NewPlan(n, b);
   return p;
 }
 

@@ -67,6 +67,10 @@ std::string_view Mu2FormName(Mu2Form f) {
 
 }  // namespace
 
+std::string_view ReducedSystemFormName(ReducedSystemForm f) {
+  return f == ReducedSystemForm::kPaperLiteral ? "paper-literal" : "spec";
+}
+
 std::string_view FreezePointName(FreezePoint p) {
   switch (p) {
     case FreezePoint::kInitial:

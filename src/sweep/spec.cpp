@@ -228,6 +228,20 @@ void ValueTexts(const toml::node& n, const Reader& r, std::string_view k, std::s
   }
 }
 
+/// The entry's `values`: a non-empty array, each value as override text and as CSV cell text
+/// (a choice distribution and a grid axis read it alike).
+void ReadValueList(Reader& r, std::vector<std::string>& texts, std::vector<std::string>& cells) {
+  const toml::node* n = r.Get("values");
+  const toml::array* a = n != nullptr ? n->as_array() : nullptr;
+  if (a == nullptr || a->empty()) r.FailAt(n, "values", "a non-empty array of values");
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    std::string text, cell;
+    ValueTexts(*a->get(i), r, "values[" + std::to_string(i) + "]", &text, &cell);
+    texts.push_back(text);
+    cells.push_back(cell);
+  }
+}
+
 DistributionKind ReadKind(Reader& r) {
   const toml::node* n = r.Get("distribution");
   const std::vector<std::string> names = {"uniform",     "normal", "truncated_normal",
@@ -314,15 +328,7 @@ ParameterSpec ReadParameter(Reader& r, const toml::table& effective, const std::
       break;
     }
     case DistributionKind::kChoice: {
-      const toml::node* n = r.Get("values");
-      const toml::array* a = n != nullptr ? n->as_array() : nullptr;
-      if (a == nullptr || a->empty()) r.FailAt(n, "values", "a non-empty array of values");
-      for (std::size_t i = 0; i < a->size(); ++i) {
-        std::string text, cell;
-        ValueTexts(*a->get(i), r, "values[" + std::to_string(i) + "]", &text, &cell);
-        p.values.push_back(text);
-        p.cells.push_back(cell);
-      }
+      ReadValueList(r, p.values, p.cells);
       for (const std::string& v : p.values) TryValue(effective, src, p.key, v, entry, key_node);
       break;
     }
@@ -336,15 +342,7 @@ GridAxis ReadGridAxis(Reader& r, const toml::table& effective, const std::string
   GridAxis g;
   const toml::node* key_node = r.Get("key");
   g.key = r.String("key");
-  const toml::node* n = r.Get("values");
-  const toml::array* a = n != nullptr ? n->as_array() : nullptr;
-  if (a == nullptr || a->empty()) r.FailAt(n, "values", "a non-empty array of values");
-  for (std::size_t i = 0; i < a->size(); ++i) {
-    std::string text, cell;
-    ValueTexts(*a->get(i), r, "values[" + std::to_string(i) + "]", &text, &cell);
-    g.values.push_back(text);
-    g.cells.push_back(cell);
-  }
+  ReadValueList(r, g.values, g.cells);
   for (const std::string& v : g.values)
     TryValue(effective, std::string(r.source()), g.key, v, entry, key_node);
   r.Finish();

@@ -53,10 +53,18 @@ TEST(BuildInfo, ManifestGitCommitIsTheCheckoutsHead) {
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_EQ(v.out.rfind("quadsmc ", 0), 0u) << v.out;
   EXPECT_NE(v.out.find(" (git " + *head), std::string::npos) << v.out;
-  // The manifest and --version tell the same build fact.
+  // The manifest and --version tell the same build fact, and a checkout whose tracked files
+  // match HEAD now (a fresh clone, as in CI) was clean when the binary was built from HEAD.
   ASSERT_TRUE(m["git_dirty"].is_boolean()) << m.dump();
   EXPECT_EQ(m["git_dirty"].get<bool>(), v.out.find("with uncommitted changes") != std::string::npos)
       << v.out;
+  const std::string git = "git -C " + ShellQuote(QUADSMC_SOURCE_DIR) + " ";
+  const auto changes = Capture(git + "--no-optional-locks status --porcelain --untracked-files=no");
+  if (changes && changes->empty()) {
+    EXPECT_FALSE(m["git_dirty"].get<bool>())
+        << "the tracked files match HEAD, yet the binary says it was built from a modified tree: "
+           "rebuild it (app/git_commit.cmake)";
+  }
 }
 
 }  // namespace

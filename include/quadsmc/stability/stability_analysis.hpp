@@ -41,6 +41,8 @@ enum class ReducedSystemForm {
   kSpec,          ///< b = k3 mu2 (SPEC §8: the k3 missing from the printed Eq. 12 is a typo)
   kPaperLiteral,  ///< b = mu2, Eq. 12 as printed (the integral gain gamma dropped)
 };
+/// "spec" or "paper-literal": the spelling of the report and of `quadsmc stability --reduced-form`.
+std::string_view ReducedSystemFormName(ReducedSystemForm f);
 
 /// SOSMC: a = alpha (K21), b = gamma (K22), mu1 = mu2 = 1. ASOSMC: a = alpha + beta mu1,
 /// b = gamma mu2 (or mu2 with kPaperLiteral) with the controller's mu forms, shape and epsilon
