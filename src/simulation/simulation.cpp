@@ -251,10 +251,12 @@ struct Simulation::Impl {
   }
 
   /// The end of major step k at t, common to both timings: d(t_k), the row (metrics, log) and
-  /// the progress so far. Returns d(t_k), which stage 1 of the step reuses.
-  Vec6 RecordMajorStep(std::size_t k, double t, const VehicleMeasurement& m,
-                       const ReferenceSample& ref, const ControlOutput& out,
-                       const Model::Input& input, LogRow& row) {
+  /// the progress so far. Returns d(t_k), which stage 1 of the step reuses. Inlined into the
+  /// step loop as the code it replaced was (GCC's heuristics left it a call: +0.3 % instructions
+  /// per flight, bench/instructions.sh).
+  [[gnu::always_inline]] Vec6 RecordMajorStep(std::size_t k, double t, const VehicleMeasurement& m,
+                                              const ReferenceSample& ref, const ControlOutput& out,
+                                              const Model::Input& input, LogRow& row) {
     const Vec6 d = disturbance.Evaluate(t);
     FillRow(t, m, ref, out, input, d, row);
     Record(row);
