@@ -56,7 +56,9 @@ bool WriteLogCsv(std::FILE* f, const RunResult& result) {
   // Formatted through one reused buffer straight to the file: a whole 60 s log as one string
   // would be ~10 MB of fresh memory per controller (page faults and regrowth dominated the run).
   constexpr std::size_t kBufferSize = 1 << 20;
-  constexpr std::size_t kMaxRow = kLogColumnCount * 26 + 2;  // 24 chars a double, comma, newline
+  const LogLayout& layout = *result.layout;
+  const std::size_t columns = static_cast<std::size_t>(layout.size());
+  const std::size_t max_row = columns * 26 + 2;  // 24 chars a double, comma, newline
   std::vector<char> buffer(kBufferSize);
   std::size_t used = 0;
   bool ok = true;
@@ -64,15 +66,15 @@ bool WriteLogCsv(std::FILE* f, const RunResult& result) {
     ok = ok && std::fwrite(buffer.data(), 1, used, f) == used;
     used = 0;
   };
-  const std::vector<std::string>& names = LogColumnNames();
+  const std::vector<std::string>& names = layout.names();
   std::string header;
   for (std::size_t i = 0; i < names.size(); ++i) header += (i ? "," : "") + names[i];
   header += '\n';
   ok = std::fwrite(header.data(), 1, header.size(), f) == header.size();
-  std::array<double, kLogColumnCount> row{};
+  std::vector<double> row(columns);
   for (const LogRow& r : result.log) {
-    if (kBufferSize - used < kMaxRow) flush();
-    FlattenLogRow(r, row.data());
+    if (kBufferSize - used < max_row) flush();
+    layout.Flatten(r, row.data());
     char* p = buffer.data() + used;
     for (std::size_t i = 0; i < row.size(); ++i) {
       if (i) *p++ = ',';

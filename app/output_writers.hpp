@@ -34,7 +34,7 @@ using scenario::WriteFileAtomically;
 /// Shortest text that reads back as the same double ("nan", "inf", "-inf" when not finite).
 std::string ShortestDouble(double v);
 
-/// Writes the CSV of one run: header LogColumnNames(), one row per logged step (shortest
+/// Writes the CSV of one run: header the run's LogLayout, one row per logged step (shortest
 /// round-trip precision). Returns false on a write error.
 bool WriteLogCsv(std::FILE* f, const RunResult& result);
 

@@ -8,44 +8,43 @@
 
 namespace quadsmc {
 
+namespace {
+
+ModelOptions WithYawInput(double yaw_input_coefficient) {
+  ModelOptions o;
+  o.yaw_input_coefficient = yaw_input_coefficient;
+  return o;
+}
+
+}  // namespace
+
 CascadeController::CascadeController(const ControllerConfig& config,
                                      const VehicleParameters& nominal, double yaw_input_coefficient)
     : config_(config),
       nominal_(nominal),
-      yaw_input_coefficient_(yaw_input_coefficient),
+      // docs/model.md §6: the equivalent control inverts the nominal model; its yaw-drag form
+      // is the controller's own option (it must match the plant's, §13 item 4).
+      k_(EulerRateCoefficientsOf(nominal, WithYawInput(yaw_input_coefficient), config.yaw_drag)),
       roll_diff_(config.desired_derivative, config.filter_natural_frequency),
       pitch_diff_(config.desired_derivative, config.filter_natural_frequency) {
-  const VehicleParameters& p = nominal_;
   for (int i = 0; i < kNumAxes; ++i)
     asosmc_[i] = {config.alpha[i], config.beta[i],  config.gamma[i], config.epsilon[i],
                   config.mu1_form, config.mu2_form, config.mu_shape};
-  // SPEC §6: drag compensation k_i/m (the paper's k_i are the drag r_i, SPEC §6 item 2).
-  lin_drag_over_mass_ = Vec3(p.drag[0], p.drag[1], p.drag[2]) / p.mass;
-  roll_scale_ = p.inertia_x / p.arm_length;
-  pitch_scale_ = p.inertia_y / p.arm_length;
-  yaw_scale_ = p.inertia_z / yaw_input_coefficient_;  // SPEC §13 item 3: psi'' has (c/I_z) u4
-  roll_coupling_ = (p.inertia_y - p.inertia_z) / p.inertia_x;
-  pitch_coupling_ = (p.inertia_z - p.inertia_x) / p.inertia_y;
-  yaw_coupling_ = (p.inertia_x - p.inertia_y) / p.inertia_z;
-  roll_drag_ = p.drag[3] * p.arm_length / p.inertia_x;
-  pitch_drag_ = p.drag[4] * p.arm_length / p.inertia_y;
-  // SPEC §6 yaw row: k6/I_z, or k6 l/I_z with the "l" option (must match the plant, §13 item 4).
-  yaw_drag_ =
-      p.drag[5] * (config.yaw_drag == YawDragForm::kWithArm ? p.arm_length : 1.0) / p.inertia_z;
-  min_uz_ =
-      config.guards.enabled ? config.guards.min_vertical_thrust_ratio * p.mass * p.gravity : 0.0;
+  min_uz_ = config.guards.enabled
+                ? config.guards.min_vertical_thrust_ratio * nominal.mass * nominal.gravity
+                : 0.0;
   Reset();
 }
 
 void CascadeController::Reset() {
-  integral_.setZero();  // SPEC §11: integral states start at 0
+  integral_.setZero();  // §11: integral states start at 0
   roll_diff_.Reset();
   pitch_diff_.Reset();
 }
 
 namespace {
 
-/// The reaching term of channel i for the law chosen at compile time (SPEC §7).
+/// The reaching term of channel i for the law chosen at compile time (§7).
 template <ReachingLaw kLaw>
 inline ReachingTerm Reach(const ControllerConfig& c, const AsosmcChannel& a, int i, double s,
                           double z) {
@@ -58,155 +57,121 @@ inline ReachingTerm Reach(const ControllerConfig& c, const AsosmcChannel& a, int
   }
 }
 
-/// Eq. 4 (SPEC §4) as DesiredTiltFromVirtualInputs, with cos and sin of psi_d given.
-inline DesiredTilt DesiredTiltWithYawTrig(const Vec3& u_virtual, double cp, double sp) {
-  const double pitch = std::atan((u_virtual.x() * cp + u_virtual.y() * sp) / u_virtual.z());
-  const double roll =
-      std::atan(std::cos(pitch) * (u_virtual.x() * sp - u_virtual.y() * cp) / u_virtual.z());
-  return {roll, pitch};
-}
-
-/// cos and sin of the reference yaw. Every reference in the paper holds yaw at 0:
-/// sin(+-0) = +-0 and cos(+-0) = 1 exactly (C Annex F), so the call is skipped, same values.
-void YawTrig(double yaw, double& c, double& s) {
-  c = yaw == 0.0 ? 1.0 : std::cos(yaw);
-  s = yaw == 0.0 ? yaw : std::sin(yaw);
-}
-
 }  // namespace
 
 void CascadeController::Evaluate(double t, const VehicleMeasurement& m, const ReferenceSample& ref,
                                  const Vec6& integral, ControlOutput& out) const {
-  Dispatch(t, m, nullptr, ref, integral, out);
-}
-
-void CascadeController::Evaluate(double t, const VehicleMeasurement& m, const ControllerTrig& trig,
-                                 const ReferenceSample& ref, const Vec6& integral,
-                                 ControlOutput& out) const {
-  Dispatch(t, m, &trig, ref, integral, out);
-}
-
-void CascadeController::Dispatch(double t, const VehicleMeasurement& m, const ControllerTrig* trig,
-                                 const ReferenceSample& ref, const Vec6& integral,
-                                 ControlOutput& out) const {
   switch (config_.law) {
     case ReachingLaw::kCsmc:
-      return EvaluateLaw<ReachingLaw::kCsmc>(t, m, trig, ref, integral, out);
+      return EvaluateLaw<ReachingLaw::kCsmc>(t, m, ref, integral, out);
     case ReachingLaw::kSosmc:
-      return EvaluateLaw<ReachingLaw::kSosmc>(t, m, trig, ref, integral, out);
+      return EvaluateLaw<ReachingLaw::kSosmc>(t, m, ref, integral, out);
     case ReachingLaw::kAsosmc:
-      return EvaluateLaw<ReachingLaw::kAsosmc>(t, m, trig, ref, integral, out);
+      return EvaluateLaw<ReachingLaw::kAsosmc>(t, m, ref, integral, out);
   }
 }
 
-// `trig` null: the trigonometry is computed here, where it is used (its latency then overlaps
-// the work around it, as in the straightforward code).
 template <ReachingLaw kLaw>
 void CascadeController::EvaluateLaw(double t, const VehicleMeasurement& m,
-                                    const ControllerTrig* trig, const ReferenceSample& ref,
-                                    const Vec6& integral, ControlOutput& out) const {
+                                    const ReferenceSample& ref, const Vec6& integral,
+                                    ControlOutput& out) const {
   const ControllerConfig& c = config_;
   ControllerTelemetry& tel = out.telemetry;
   tel.integral = integral;
   const bool literal_error = c.error_term == EquivalentErrorTerm::kPaperLiteral;
 
-  // One channel of SPEC §6: s = c e + e' (SPEC §5), R from the law, and the bracket
-  // -c e' + (reference and compensation terms) + R, in acceleration units (SPEC §9).
+  // One channel of §6, with its telemetry.
   auto channel = [&](int i, double e, double edot, double feedforward) {
-    const double s = c.surface_slope[i] * e + edot;
-    const ReachingTerm r = Reach<kLaw>(c, asosmc_[i], i, s, integral[i]);
+    double s;
+    ReachingTerm r;
+    const double bracket = SlidingChannel(
+        c.surface_slope[i], literal_error, e, edot, feedforward,
+        [&](double si) { return Reach<kLaw>(c, asosmc_[i], i, si, integral[i]); }, s, r);
     tel.sliding[i] = s;
     tel.mu1[i] = r.mu1;
     tel.mu2[i] = r.mu2;
     out.integral_rate[i] = r.integral_rate;
-    return -c.surface_slope[i] * (literal_error ? e : edot) + feedforward + r.r;
+    return bracket;
   };
 
-  // 1-2. Position channels -> virtual inputs (SPEC §14 steps 1-2).
+  // 1-2. Position channels -> virtual inputs (§14 steps 1-2).
   const double mass = nominal_.mass;
   Vec3 uv;
   for (int i = 0; i < 3; ++i) {
     const double e = m.position[i] - ref.position[i];
     const double edot = m.velocity[i] - ref.velocity[i];
-    const double ff = ref.acceleration[i] + lin_drag_over_mass_[i] * m.velocity[i] +
+    const double ff = ref.acceleration[i] + k_.drag_per_mass[i] * m.velocity[i] +
                       (i == kZ ? nominal_.gravity : 0.0);
     uv[i] = mass * channel(i, e, edot, ff);
   }
-  uv[2] = std::max(uv[2], min_uz_);  // SPEC §4 guard: u_z > 0 before the arctangents
+  uv[2] = math::Max(uv[2], min_uz_);  // §4 guard: u_z > 0 before the arctangents
   tel.virtual_inputs = uv;
 
   // 3. Desired attitude (Eq. 4), theta_d first, and its derivatives.
   const double psi_d = ref.yaw;
   double cos_yaw_d, sin_yaw_d;
-  if (trig != nullptr) {
-    cos_yaw_d = trig->cos_yaw_d;
-    sin_yaw_d = trig->sin_yaw_d;
-  } else {
-    YawTrig(psi_d, cos_yaw_d, sin_yaw_d);
-  }
-  DesiredTilt tilt = DesiredTiltWithYawTrig(uv, cos_yaw_d, sin_yaw_d);
+  yaw_trig_.Get(psi_d, cos_yaw_d, sin_yaw_d);
+  double roll_d, pitch_d;
+  DesiredTiltWithYawTrig(uv, cos_yaw_d, sin_yaw_d, roll_d, pitch_d);
   if (c.angle_limits == AngleLimitMode::kSaturate) {
-    tilt.roll = std::clamp(tilt.roll, -c.max_desired_tilt, c.max_desired_tilt);
-    tilt.pitch = std::clamp(tilt.pitch, -c.max_desired_tilt, c.max_desired_tilt);
+    roll_d = math::Clamp(roll_d, -c.max_desired_tilt, c.max_desired_tilt);
+    pitch_d = math::Clamp(pitch_d, -c.max_desired_tilt, c.max_desired_tilt);
   }
-  tel.desired_euler = Vec3(tilt.roll, tilt.pitch, psi_d);
-  tel.roll_derivative = roll_diff_.Estimate(tilt.roll, t);
-  tel.pitch_derivative = pitch_diff_.Estimate(tilt.pitch, t);
+  tel.desired_euler = Vec3(roll_d, pitch_d, psi_d);
+  tel.roll_derivative = roll_diff_.Estimate(roll_d, t);
+  tel.pitch_derivative = pitch_diff_.Estimate(pitch_d, t);
 
-  // 4. Thrust u1 = u_z / (c phi c theta) (SPEC §4, §13 item 14).
+  // 4. Thrust u1 = u_z / (c phi c theta) (§4, §13 item 14).
   double u1;
   if (c.thrust_angles == ThrustAngles::kNorm) {
     u1 = uv.norm();
   } else {
-    double cc;
-    if (c.thrust_angles == ThrustAngles::kDesired)
-      cc = std::cos(tilt.roll) * std::cos(tilt.pitch);
-    else if (trig != nullptr)
-      cc = trig->attitude.cos_phi * trig->attitude.cos_theta;
-    else
-      cc = std::cos(m.euler[0]) * std::cos(m.euler[1]);
-    if (c.guards.enabled) cc = std::max(cc, c.guards.min_tilt_cosine);
+    double cc = c.thrust_angles == ThrustAngles::kDesired
+                    ? math::Cos(roll_d) * math::Cos(pitch_d)
+                    : m.trig.cos_phi * m.trig.cos_theta;
+    if (c.guards.enabled) cc = math::Max(cc, c.guards.min_tilt_cosine);
     u1 = uv[2] / cc;
   }
 
-  // 5. Attitude channels -> u2, u3, u4 (SPEC §6 rows roll, pitch, yaw).
+  // 5. Attitude channels -> u2, u3, u4 (§6 rows roll, pitch, yaw).
   const double p = m.euler_rates[0], q = m.euler_rates[1], r = m.euler_rates[2];
   const double u2 =
-      roll_scale_ * channel(kRoll, m.euler[0] - tilt.roll, p - tel.roll_derivative.first,
-                            tel.roll_derivative.second - roll_coupling_ * q * r + roll_drag_ * p);
+      k_.roll_scale * channel(kRoll, m.euler[0] - roll_d, p - tel.roll_derivative.first,
+                              tel.roll_derivative.second - k_.roll_coupling * q * r +
+                                  k_.roll_drag * p);
   const double u3 =
-      pitch_scale_ *
-      channel(kPitch, m.euler[1] - tilt.pitch, q - tel.pitch_derivative.first,
-              tel.pitch_derivative.second - pitch_coupling_ * p * r + pitch_drag_ * q);
+      k_.pitch_scale * channel(kPitch, m.euler[1] - pitch_d, q - tel.pitch_derivative.first,
+                               tel.pitch_derivative.second - k_.pitch_coupling * p * r +
+                                   k_.pitch_drag * q);
   const double u4 =
-      yaw_scale_ * channel(kYaw, WrapAngle(m.euler[2] - psi_d), r - ref.yaw_rate,
-                           ref.yaw_acceleration - yaw_coupling_ * p * q + yaw_drag_ * r);
+      k_.yaw_scale * channel(kYaw, WrapAngle(m.euler[2] - psi_d), r - ref.yaw_rate,
+                             ref.yaw_acceleration - k_.yaw_coupling * p * q + k_.yaw_drag * r);
   out.u = Vec4(u1, u2, u3, u4);
 }
 
-void CascadeController::CommitDerivatives(double t, const ControlOutput& out) {
+void CascadeController::CommitMajorStep(double t, const ControlOutput& out) {
   roll_diff_.Commit(out.telemetry.desired_euler[0], t, out.telemetry.roll_derivative);
   pitch_diff_.Commit(out.telemetry.desired_euler[1], t, out.telemetry.pitch_derivative);
 }
 
 void CascadeController::SampledStep(double t, double control_period, const VehicleMeasurement& m,
                                     const ReferenceSample& ref, ControlOutput& out) {
-  Dispatch(t, m, nullptr, ref, integral_, out);
-  FinishSample(t, control_period, out);
-}
-
-void CascadeController::SampledStep(double t, double control_period, const VehicleMeasurement& m,
-                                    const ControllerTrig& trig, const ReferenceSample& ref,
-                                    ControlOutput& out) {
-  Dispatch(t, m, &trig, ref, integral_, out);
-  FinishSample(t, control_period, out);
-}
-
-void CascadeController::FinishSample(double t, double control_period, const ControlOutput& out) {
-  CommitDerivatives(t, out);
-  // SPEC §14 step 6: forward Euler after use; committed only when finite (PX4 habit).
+  Evaluate(t, m, ref, integral_, out);
+  CommitMajorStep(t, out);
+  // §14 step 6: forward Euler after use; committed only when finite (PX4 habit).
   const Vec6 next = integral_ + control_period * out.integral_rate;
   if (next.allFinite()) integral_ = next;
+}
+
+void CascadeController::LogTo(const ControlOutput& out, LogRow& row) {
+  const ControllerTelemetry& tel = out.telemetry;
+  for (int i = 0; i < 3; ++i) row.desired_euler[i] = tel.desired_euler[i];
+  for (int i = 0; i < kNumAxes; ++i) {
+    row.controller[kSlidingColumn + i] = tel.sliding[i];
+    row.controller[kIntegralColumn + i] = tel.integral[i];
+    row.controller[kMu1Column + i] = tel.mu1[i];
+    row.controller[kMu2Column + i] = tel.mu2[i];
+  }
 }
 
 }  // namespace quadsmc

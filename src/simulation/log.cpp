@@ -1,27 +1,34 @@
 #include "quadsmc/simulation/log.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace quadsmc {
 
-const std::vector<std::string>& LogColumnNames() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n = {
-        "t",      "x",       "y",         "z",       "phi",   "theta", "psi",   "vx",     "vy",
-        "vz",     "p",       "q",         "r",       "x_ref", "y_ref", "z_ref", "vx_ref", "vy_ref",
-        "vz_ref", "phi_des", "theta_des", "psi_des", "e_x",   "e_y",   "e_z",   "e_phi",  "e_theta",
-        "e_psi",  "u1",      "u2",        "u3",      "u4",    "w1",    "w2",    "w3",     "w4"};
-    for (const char* group : {"s", "int"})
-      for (int i = 1; i <= 6; ++i) n.push_back(group + std::to_string(i));
-    for (const char* group : {"mu1_", "mu2_"})
-      for (int i = 1; i <= 6; ++i) n.push_back(group + std::to_string(i));
-    for (const char* axis : {"d_x", "d_y", "d_z", "d_phi", "d_theta", "d_psi"}) n.push_back(axis);
-    return n;
-  }();
-  return names;
+LogLayout::LogLayout(std::span<const std::string_view> controller_columns,
+                     std::span<const std::string_view> plant_columns)
+    : controller_(static_cast<int>(controller_columns.size())),
+      plant_(static_cast<int>(plant_columns.size())) {
+  if (controller_ > kMaxControllerLogColumns || plant_ > kMaxPlantLogColumns)
+    throw std::invalid_argument("LogLayout: more columns than a LogRow holds");
+  names_ = {"t",         "x",       "y",      "z",       "phi",     "theta",  "psi",
+            "vx",        "vy",      "vz",     "p",       "q",       "r",      "x_ref",
+            "y_ref",     "z_ref",   "vx_ref", "vy_ref",  "vz_ref",  "phi_des", "theta_des",
+            "psi_des",   "e_x",     "e_y",    "e_z",     "e_phi",   "e_theta", "e_psi",
+            "u1",        "u2",      "u3",     "u4",      "w1",      "w2",     "w3",
+            "w4"};
+  for (std::string_view c : controller_columns) names_.emplace_back(c);
+  for (const char* axis : {"d_x", "d_y", "d_z", "d_phi", "d_theta", "d_psi"})
+    names_.emplace_back(axis);
+  for (std::string_view c : plant_columns) names_.emplace_back(c);
 }
 
-void FlattenLogRow(const LogRow& r, double* out) {
+int LogLayout::IndexOf(std::string_view name) const {
+  const auto it = std::find(names_.begin(), names_.end(), name);
+  return it == names_.end() ? -1 : static_cast<int>(it - names_.begin());
+}
+
+void LogLayout::Flatten(const LogRow& r, double* out) const {
   *out++ = r.t;
   auto put = [&out](const auto& a) { out = std::copy(a.begin(), a.end(), out); };
   put(r.position);
@@ -34,11 +41,9 @@ void FlattenLogRow(const LogRow& r, double* out) {
   put(r.error);
   put(r.u);
   put(r.rotor_speeds);
-  put(r.sliding);
-  put(r.integral);
-  put(r.mu1);
-  put(r.mu2);
+  out = std::copy_n(r.controller.begin(), controller_, out);
   put(r.disturbance);
+  std::copy_n(r.plant.begin(), plant_, out);
 }
 
 }  // namespace quadsmc

@@ -129,7 +129,7 @@ std::array<double, kNumAxes> InitialSlidingValues(const SimulationConfig& sim,
   CascadeController ctrl(controller, sim.nominal, sim.model.yaw_input_coefficient);
   ctrl.Reset();
   ControlOutput out;
-  ctrl.Evaluate(0.0, sim.initial, SampleReference(sim.reference, 0.0), Vec6::Zero(), out);
+  ctrl.Evaluate(0.0, VehicleMeasurement::Of(sim.initial), SampleReference(sim.reference, 0.0), Vec6::Zero(), out);
   std::array<double, kNumAxes> s{};
   for (int i = 0; i < kNumAxes; ++i) s[i] = out.telemetry.sliding(i);
   return s;
@@ -203,21 +203,21 @@ std::array<ReachingMeasurement, kNumAxes> MeasureReachingTimes(const RunResult& 
     std::size_t end = first;
     while (end < log.size() && (cut ? log[end].t < window_end : log[end].t <= window_end)) ++end;
     m.start_time = log[first].t;
-    m.s_start = log[first].sliding[i];
-    m.z_start = log[first].integral[i];
+    m.s_start = log[first].controller[CascadeController::kSlidingColumn + i];
+    m.z_start = log[first].controller[CascadeController::kIntegralColumn + i];
     const ChannelGains g = FrozenChannelGains(controller, static_cast<Axis>(i), FreezePoint::kGiven,
                                               m.s_start, options.reduced_form);
     if (g.applicable) m.bound = AnalyzeFrozenGains(g.gains, Vec2(m.s_start, m.z_start));
     if (end == first) continue;
     for (std::size_t k = first; k < end; ++k) {
-      const double a = std::abs(log[k].sliding[i]);
+      const double a = std::abs(log[k].controller[CascadeController::kSlidingColumn + i]);
       if (!m.first_reached_at && a <= m.tolerance) m.first_reached_at = log[k].t;
       if (log[k].t >= log[end - 1].t - kResidualSpan) m.residual = std::max(m.residual, a);
     }
     // Last row of the window outside the band; the reaching time is the next row's t.
     std::size_t last_out = end;
     for (std::size_t k = end; k-- > first;) {
-      if (!(std::abs(log[k].sliding[i]) <= m.tolerance)) {
+      if (!(std::abs(log[k].controller[CascadeController::kSlidingColumn + i]) <= m.tolerance)) {
         last_out = k;
         break;
       }

@@ -13,7 +13,7 @@ namespace {
 using nlohmann::json;
 
 // The CSV columns as documented in docs/outputs.md (written out here, independently of
-// LogColumnNames(), so a change of the writer's columns fails this test).
+// LogLayout, so a change of the writer's columns fails this test).
 const std::vector<std::string>& DocumentedColumns() {
   static const std::vector<std::string> c = {
       "t",      "x",       "y",         "z",       "phi",   "theta", "psi",   "vx",     "vy",

@@ -66,7 +66,7 @@ TEST_F(PaperScenario, InitialSlidingValuesAreWhatTheSimulatorLogsAtTimeZero) {
     ASSERT_FALSE(run.log.empty());
     ASSERT_EQ(run.log.front().t, 0.0);
     for (int i = 0; i < kNumAxes; ++i) {
-      EXPECT_EQ(s0[i], run.log.front().sliding[i]) << c.name << " " << kAxisNames[i];
+      EXPECT_EQ(s0[i], run.log.front().controller[CascadeController::kSlidingColumn + i]) << c.name << " " << kAxisNames[i];
     }
   }
 }
@@ -222,8 +222,8 @@ TEST(ReachingTimes, FromAHandMadeLog) {
     double s = row.t < 2.0 ? 1.0 : 1e-3;
     if (k == 30) s = 0.5;        // one excursion at t = 3.0
     if (row.t >= 20.0) s = 1.0;  // after the onset: outside the window
-    row.sliding[kX] = s;
-    row.sliding[kY] = -s;
+    row.controller[CascadeController::kSlidingColumn + kX] = s;
+    row.controller[CascadeController::kSlidingColumn + kY] = -s;
     run.log.push_back(row);
   }
   StabilityOptions o;

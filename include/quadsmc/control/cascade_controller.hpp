@@ -1,19 +1,25 @@
 #pragma once
-/// @file The cascade shared by every reaching law (SPEC §4-7, per-step order of SPEC §14).
+/// @file The cascade shared by every reaching law (docs/model.md §4-7, per-step order of §14).
+
+#include <array>
+#include <cstring>
+#include <string_view>
 
 #include "quadsmc/common/types.hpp"
 #include "quadsmc/control/angle_differentiator.hpp"
 #include "quadsmc/control/controller_config.hpp"
-#include "quadsmc/model/euler_trig.hpp"
+#include "quadsmc/control/reaching_laws.hpp"
+#include "quadsmc/model/euler_rate_coefficients.hpp"
 #include "quadsmc/model/vehicle_measurement.hpp"
 #include "quadsmc/model/vehicle_parameters.hpp"
+#include "quadsmc/simulation/log.hpp"
 #include "quadsmc/trajectory/reference.hpp"
 
 namespace quadsmc {
 
 /// What a controller reports at each evaluation (logged every step).
 struct ControllerTelemetry {
-  Vec6 sliding = Vec6::Zero();        ///< s_1..s_6 (SPEC §5)
+  Vec6 sliding = Vec6::Zero();        ///< s_1..s_6 (§5)
   Vec6 integral = Vec6::Zero();       ///< integral states z_i used in this evaluation
   Vec6 mu1 = Vec6::Ones();            ///< mu1(s_i) (1 for CSMC/SOSMC)
   Vec6 mu2 = Vec6::Ones();            ///< mu2(s_i) (1 for CSMC/SOSMC)
@@ -28,75 +34,104 @@ struct ControlOutput {
   ControllerTelemetry telemetry;
 };
 
-/// Trigonometry the step loop already has when it evaluates the controller (issue 6).
-struct ControllerTrig {
-  EulerTrig attitude;      ///< of m.euler (the plant's right-hand side needs the same values)
-  double cos_yaw_d = 1.0;  ///< cos(ref.yaw)
-  double sin_yaw_d = 0.0;  ///< sin(ref.yaw) (constant for every reference: computed once a run)
-};
+/// One channel of §6 for scalar T: the sliding variable s = c e + e' (§5), the reaching term of
+/// `reach(s)`, and the bracket -c e' (or -c e, §13 item 6) + feedforward + R, in acceleration
+/// units (§9).
+template <class T, class Reach>
+inline T SlidingChannel(double slope, bool literal_error, const T& e, const T& edot,
+                        const T& feedforward, Reach&& reach, T& s, ReachingTermT<T>& term) {
+  s = slope * e + edot;
+  term = reach(s);
+  return -slope * (literal_error ? e : edot) + feedforward + term.r;
+}
 
 /// Position sliding surfaces -> u_x, u_y, u_z -> desired roll and pitch (Eq. 4) and thrust u1 ->
-/// attitude sliding surfaces -> u2, u3, u4. The reaching law is a switch per channel: plain
-/// inlinable arithmetic, no virtual call in the step loop (STYLE.md habit 7).
+/// attitude sliding surfaces -> u2, u3, u4. The reaching law is a switch taken once per
+/// evaluation: plain inlinable arithmetic, no virtual call in the step loop. It satisfies the
+/// ControllerModel concept (quadsmc/simulation/concepts.hpp).
 ///
 /// The controller's model knowledge (`nominal`) is separate from the plant's parameters so that
 /// robustness studies can perturb the plant alone.
-class CascadeController final {
+class CascadeController {
  public:
+  static constexpr std::string_view kName = "smc";
+  static constexpr std::string_view kHelp =
+      "the paper's cascaded sliding-mode controller, with the reaching law CSMC, SOSMC "
+      "(super-twisting) or ASOSMC (docs/model.md §4-7)";
+  using Config = ControllerConfig;
+  using Output = ControlOutput;
+  static constexpr int kIntegralStates = kNumAxes;  ///< z_1..z_6
+  using Integral = Vec6;
+  /// s_i, z_i, mu1(s_i), mu2(s_i) for i = 1..6, in this order.
+  static constexpr std::array<std::string_view, 24> kLogColumns = {
+      "s1",    "s2",    "s3",    "s4",    "s5",    "s6",    "int1",  "int2",
+      "int3",  "int4",  "int5",  "int6",  "mu1_1", "mu1_2", "mu1_3", "mu1_4",
+      "mu1_5", "mu1_6", "mu2_1", "mu2_2", "mu2_3", "mu2_4", "mu2_5", "mu2_6"};
+  /// Where each group of kLogColumns starts in LogRow::controller.
+  static constexpr int kSlidingColumn = 0, kIntegralColumn = 6, kMu1Column = 12, kMu2Column = 18;
+
   CascadeController(const ControllerConfig& config, const VehicleParameters& nominal,
                     double yaw_input_coefficient = 1.0);
 
-  /// Back to t = 0: integral states and differentiator memories cleared (SPEC §11).
+  /// Back to t = 0: integral states and differentiator memories cleared (§11).
   void Reset();
 
   /// Evaluates the control law at time t with the given integral states and the committed
-  /// differentiator memories; changes nothing. Pure given the memories. No allocation.
+  /// differentiator memories; changes no state. `m.trig` must be the trigonometry of m.euler
+  /// (VehicleMeasurement::Of and every plant's Measure guarantee it). No allocation.
   void Evaluate(double t, const VehicleMeasurement& m, const ReferenceSample& ref,
                 const Vec6& integral, ControlOutput& out) const;
 
-  /// Evaluate with the trigonometry given: `trig` must hold cos(phi), cos(theta) of m.euler (the
-  /// only attitude fields read) and the cosine and sine of ref.yaw; the output is then
-  /// bit-identical to the overload above.
-  void Evaluate(double t, const VehicleMeasurement& m, const ControllerTrig& trig,
-                const ReferenceSample& ref, const Vec6& integral, ControlOutput& out) const;
-
   /// Commits the differentiator memories of a major step evaluated at time t.
-  void CommitDerivatives(double t, const ControlOutput& out);
+  void CommitMajorStep(double t, const ControlOutput& out);
 
-  /// Sampled timing (SPEC §14): evaluate with the held integral states, commit the memories,
-  /// then z <- z + Ts z' (forward Euler after use, only if finite: PX4 habit).
+  /// Sampled timing (§14): evaluate with the held integral states, commit the memories, then
+  /// z <- z + Ts z' (forward Euler after use, only if finite: PX4 habit).
   void SampledStep(double t, double control_period, const VehicleMeasurement& m,
                    const ReferenceSample& ref, ControlOutput& out);
-  /// SampledStep with the trigonometry given (as for Evaluate).
-  void SampledStep(double t, double control_period, const VehicleMeasurement& m,
-                   const ControllerTrig& trig, const ReferenceSample& ref, ControlOutput& out);
+
+  /// The desired attitude and the controller's columns (kLogColumns) of an output.
+  static void LogTo(const ControlOutput& out, LogRow& row);
 
   const Vec6& integral() const { return integral_; }
   const ControllerConfig& config() const { return config_; }
 
  private:
+  /// cos and sin of the reference yaw, recomputed only when its bits change (the yaw of every
+  /// reference kind is a constant: one sincos a run instead of one per evaluation). A cache of
+  /// a pure function of its argument, hence mutable in the const Evaluate.
+  class YawTrigCache {
+   public:
+    void Get(double yaw, double& c, double& s) {
+      if (!valid_ || std::memcmp(&yaw, &yaw_, sizeof yaw) != 0) {
+        yaw_ = yaw;
+        cos_ = math::Cos(yaw);
+        sin_ = math::Sin(yaw);
+        valid_ = true;
+      }
+      c = cos_;
+      s = sin_;
+    }
+
+   private:
+    bool valid_ = false;
+    double yaw_ = 0.0, cos_ = 1.0, sin_ = 0.0;
+  };
+
   ControllerConfig config_;
   VehicleParameters nominal_;
-  double yaw_input_coefficient_;
+  EulerRateCoefficients k_;  // of the nominal vehicle, under the controller's yaw-drag form
   AngleDifferentiator roll_diff_, pitch_diff_;
   Vec6 integral_ = Vec6::Zero();
   AsosmcChannel asosmc_[kNumAxes];
-  // Equivalent-control coefficients of SPEC §6, computed once.
-  Vec3 lin_drag_over_mass_;
-  double roll_scale_, pitch_scale_, yaw_scale_;  // I_x/l, I_y/l, I_z/c
-  double roll_coupling_, pitch_coupling_, yaw_coupling_;
-  double roll_drag_, pitch_drag_, yaw_drag_;
   double min_uz_;
+  mutable YawTrigCache yaw_trig_;
 
   // The law's evaluation, one instance per reaching law (the switch on the law is taken once
   // per evaluation, not once per channel).
   template <ReachingLaw kLaw>
-  void EvaluateLaw(double t, const VehicleMeasurement& m, const ControllerTrig* trig,
-                   const ReferenceSample& ref, const Vec6& integral, ControlOutput& out) const;
-  void Dispatch(double t, const VehicleMeasurement& m, const ControllerTrig* trig,
-                const ReferenceSample& ref, const Vec6& integral, ControlOutput& out) const;
-  // Commit and integral update of SPEC §14 steps 5-6, after the evaluation.
-  void FinishSample(double t, double control_period, const ControlOutput& out);
+  void EvaluateLaw(double t, const VehicleMeasurement& m, const ReferenceSample& ref,
+                   const Vec6& integral, ControlOutput& out) const;
 };
 
 }  // namespace quadsmc

@@ -1,9 +1,10 @@
 #pragma once
-/// @file Eq. 3 and Eq. 4 (SPEC §4): virtual inputs <-> thrust and desired roll/pitch. Pure.
+/// @file Eq. 3 and Eq. 4 (docs/model.md §4): virtual inputs <-> thrust and desired roll/pitch. Pure.
 
 #include <cmath>
 
 #include "quadsmc/common/types.hpp"
+#include "quadsmc/math/scalar.hpp"
 
 namespace quadsmc {
 
@@ -19,6 +20,15 @@ inline Vec3 VirtualInputsFromThrust(double u1, double phi, double theta, double 
   return {u1 * (cf * st * cp + sf * sp), u1 * (cf * st * sp - sf * cp), u1 * cf * ct};
 }
 
+/// Eq. 4 with the cosine and sine of psi_d given, for scalar T: theta_d first, then phi_d.
+template <class T, class V>
+inline void DesiredTiltWithYawTrig(const V& u_virtual, double cos_yaw, double sin_yaw, T& roll,
+                                   T& pitch) {
+  pitch = math::Atan((u_virtual[0] * cos_yaw + u_virtual[1] * sin_yaw) / u_virtual[2]);
+  roll = math::Atan(math::Cos(pitch) * (u_virtual[0] * sin_yaw - u_virtual[1] * cos_yaw) /
+                    u_virtual[2]);
+}
+
 /// Eq. 4: theta_d = atan[(u_x c psi_d + u_y s psi_d)/u_z], then
 /// phi_d = atan[c theta_d (u_x s psi_d - u_y c psi_d)/u_z]. Needs u_z > 0 (guarded by the caller).
 inline DesiredTilt DesiredTiltFromVirtualInputs(const Vec3& u_virtual, double psi_d) {
@@ -29,7 +39,7 @@ inline DesiredTilt DesiredTiltFromVirtualInputs(const Vec3& u_virtual, double ps
   return {roll, pitch};
 }
 
-/// Angle wrapped to [-pi, pi) (SPEC §1, yaw and its error).
+/// Angle wrapped to [-pi, pi) (docs/model.md §1, yaw and its error).
 inline double WrapAngle(double a) {
   if (a >= -kPi && a < kPi) return a;
   a = std::fmod(a + kPi, 2.0 * kPi);

@@ -1,28 +1,32 @@
 #pragma once
-/// @file Sines and cosines of the Z-Y-X Euler angles of one state, computed once (issue 6).
+/// @file Sines and cosines of the Z-Y-X Euler angles of one state, computed once.
 
-#include <cmath>
+#include "quadsmc/math/scalar.hpp"
 
 namespace quadsmc {
 
-/// sin and cos of (phi, theta, psi). The step loop computes them once per integrator stage and
-/// hands them to both the plant's right-hand side (SPEC §2) and the controller's thrust (SPEC §4),
-/// instead of each calling std::sin/std::cos again on the same angles: same values, bit for bit.
-struct EulerTrig {
-  double sin_phi = 0.0, cos_phi = 1.0;
-  double sin_theta = 0.0, cos_theta = 1.0;
-  double sin_psi = 0.0, cos_psi = 1.0;
+/// sin and cos of (phi, theta, psi), for scalar T. A plant computes them once per evaluation of
+/// a state and hands them to its own right-hand side (docs/model.md §2) and, through the
+/// measurement, to the controller's thrust (§4), instead of each calling sin and cos again on
+/// the same angles: same values, bit for bit.
+template <class T>
+struct EulerTrigT {
+  T sin_phi = T(0.0), cos_phi = T(1.0);
+  T sin_theta = T(0.0), cos_theta = T(1.0);
+  T sin_psi = T(0.0), cos_psi = T(1.0);
 };
+using EulerTrig = EulerTrigT<double>;
 
 /// The sines and cosines of (phi, theta, psi) [rad] (GCC turns each pair into one sincos call).
-inline EulerTrig EulerTrigOf(double phi, double theta, double psi) {
-  EulerTrig e;
-  e.sin_phi = std::sin(phi);
-  e.cos_phi = std::cos(phi);
-  e.sin_theta = std::sin(theta);
-  e.cos_theta = std::cos(theta);
-  e.sin_psi = std::sin(psi);
-  e.cos_psi = std::cos(psi);
+template <class T>
+inline EulerTrigT<T> EulerTrigOf(const T& phi, const T& theta, const T& psi) {
+  EulerTrigT<T> e;
+  e.sin_phi = math::Sin(phi);
+  e.cos_phi = math::Cos(phi);
+  e.sin_theta = math::Sin(theta);
+  e.cos_theta = math::Cos(theta);
+  e.sin_psi = math::Sin(psi);
+  e.cos_psi = math::Cos(psi);
   return e;
 }
 

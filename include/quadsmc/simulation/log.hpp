@@ -2,36 +2,60 @@
 /// @file One logged instant of a run: a plain fixed-size record (no allocation per row).
 
 #include <array>
+#include <memory>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace quadsmc {
 
-/// Everything recorded at a major step t_k (SPEC §14 step 8). The inputs u are those applied
-/// from t_k on; errors are actual - reference (yaw error wrapped to [-pi, pi)).
+/// Room in a LogRow for the columns a controller or a plant defines for itself.
+inline constexpr int kMaxControllerLogColumns = 24;
+inline constexpr int kMaxPlantLogColumns = 8;
+
+/// Everything recorded at a major step t_k (docs/model.md §14 step 8). The inputs u are those
+/// applied from t_k on; errors are actual - reference (yaw error wrapped to [-pi, pi)). The
+/// fields up to `rotor_speeds` and `disturbance` mean the same for every plant and controller;
+/// `controller` and `plant` hold the columns each declares (their names: LogLayout).
 struct LogRow {
   double t = 0.0;                         ///< [s]
   std::array<double, 3> position{};       ///< x, y, z [m]
   std::array<double, 3> euler{};          ///< phi, theta, psi [rad]
   std::array<double, 3> velocity{};       ///< [m/s]
-  std::array<double, 3> euler_rates{};    ///< p, q, r [rad/s]
+  std::array<double, 3> euler_rates{};    ///< phi', theta', psi' [rad/s]
   std::array<double, 3> ref_position{};   ///< x_d, y_d, z_d [m]
   std::array<double, 3> ref_velocity{};   ///< [m/s]
   std::array<double, 3> desired_euler{};  ///< phi_d, theta_d, psi_d [rad]
   std::array<double, 6> error{};          ///< e_x, e_y, e_z [m], e_phi, e_theta, e_psi [rad]
   std::array<double, 4> u{};              ///< u1..u3 [N], u4 [N m]
   std::array<double, 4> rotor_speeds{};   ///< w1..w4 [rad/s]
-  std::array<double, 6> sliding{};        ///< s1..s6
-  std::array<double, 6> integral{};       ///< integral states z1..z6
-  std::array<double, 6> mu1{};
-  std::array<double, 6> mu2{};
-  std::array<double, 6> disturbance{};  ///< d(t) as configured (SPEC §10)
+  std::array<double, kMaxControllerLogColumns> controller{};  ///< the controller's own columns
+  std::array<double, 6> disturbance{};  ///< d(t) as configured (docs/model.md §10)
+  std::array<double, kMaxPlantLogColumns> plant{};  ///< the plant's own columns
 };
 
-/// Column names of a LogRow in order, as written to CSV (docs/outputs.md).
-const std::vector<std::string>& LogColumnNames();
-/// The LogRow's values in the order of LogColumnNames().
-void FlattenLogRow(const LogRow& row, double* out);
-inline constexpr int kLogColumnCount = 1 + 3 * 7 + 6 + 4 + 4 + 6 * 5;
+/// The columns of a run's log: the common ones, then the controller's, the disturbance's and the
+/// plant's, in the order written to CSV (docs/outputs.md).
+class LogLayout {
+ public:
+  /// Throws std::invalid_argument when either list exceeds its room in a LogRow.
+  LogLayout(std::span<const std::string_view> controller_columns,
+            std::span<const std::string_view> plant_columns);
+
+  const std::vector<std::string>& names() const { return names_; }
+  int size() const { return static_cast<int>(names_.size()); }
+  int controller_columns() const { return controller_; }
+  int plant_columns() const { return plant_; }
+  /// The index of a column by name, or -1.
+  int IndexOf(std::string_view name) const;
+
+  /// Writes the row's values in the order of names(); `out` has room for size() values.
+  void Flatten(const LogRow& row, double* out) const;
+
+ private:
+  std::vector<std::string> names_;
+  int controller_ = 0, plant_ = 0;
+};
 
 }  // namespace quadsmc

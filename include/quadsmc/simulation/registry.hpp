@@ -1,0 +1,95 @@
+#pragma once
+/// @file The registry of plant models and controllers: every kind declared once, here.
+///
+/// A kind's name and help line are its own (kName, kHelp); this file lists the kinds and says
+/// how each is built from an experiment. The loader, `quadsmc list`, the simulator and the
+/// conformance tests read these lists, so adding a kind is its own files plus one line in each
+/// list below (docs/architecture.md).
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "quadsmc/control/cascade_controller.hpp"
+#include "quadsmc/model/euler_rate_model.hpp"
+#include "quadsmc/simulation/concepts.hpp"
+#include "quadsmc/simulation/simulation_config.hpp"
+
+namespace quadsmc {
+
+template <class... T>
+struct TypeList {};
+
+/// Every plant model. The first is the default.
+using PlantModels = TypeList<EulerRateModel>;
+/// Every controller kind.
+using ControllerModels = TypeList<CascadeController>;
+
+template <class... T>
+constexpr bool AllPlantModels(TypeList<T...>) {
+  return (PlantModel<T> && ...);
+}
+template <class... T>
+constexpr bool AllControllerModels(TypeList<T...>) {
+  return (ControllerModel<T> && ...);
+}
+static_assert(AllPlantModels(PlantModels{}), "a registered plant does not satisfy PlantModel");
+static_assert(AllControllerModels(ControllerModels{}),
+              "a registered controller does not satisfy ControllerModel");
+
+/// How each plant model is built from an experiment.
+inline EulerRateModel MakePlant(std::type_identity<EulerRateModel>, const SimulationConfig& s) {
+  return EulerRateModel(s.plant, s.model);
+}
+
+/// How each controller is built from an experiment and its configuration.
+inline CascadeController MakeController(std::type_identity<CascadeController>,
+                                        const SimulationConfig& s, const ControllerConfig& c) {
+  return CascadeController(c, s.nominal, s.model.yaw_input_coefficient);
+}
+
+/// The name and help line of one registered kind.
+struct KindInfo {
+  std::string_view name;
+  std::string_view help;
+};
+
+namespace detail {
+template <class... T>
+std::vector<KindInfo> InfosOf(TypeList<T...>) {
+  return {KindInfo{T::kName, T::kHelp}...};
+}
+template <class Fn, class... T>
+decltype(auto) WithKind(std::string_view what, std::string_view name, Fn&& fn, TypeList<T...>) {
+  using R = decltype(fn(std::type_identity<std::tuple_element_t<0, std::tuple<T...>>>{}));
+  if constexpr (std::is_void_v<R>) {
+    const bool found = ((T::kName == name ? (fn(std::type_identity<T>{}), true) : false) || ...);
+    if (!found) throw std::invalid_argument("unknown " + std::string(what) + " '" +
+                                            std::string(name) + "'");
+  } else {
+    std::optional<R> r;
+    ((T::kName == name ? (r.emplace(fn(std::type_identity<T>{})), true) : false) || ...);
+    if (!r) throw std::invalid_argument("unknown " + std::string(what) + " '" +
+                                        std::string(name) + "'");
+    return std::move(*r);
+  }
+}
+}  // namespace detail
+
+/// Every plant model and controller kind, in registry order.
+inline std::vector<KindInfo> PlantModelKinds() { return detail::InfosOf(PlantModels{}); }
+inline std::vector<KindInfo> ControllerKinds() { return detail::InfosOf(ControllerModels{}); }
+
+/// Calls fn(std::type_identity<P>{}) for the plant model named `name` (one dispatch per run,
+/// outside the step loop). Throws std::invalid_argument for an unknown name.
+template <class Fn>
+decltype(auto) WithPlantModel(std::string_view name, Fn&& fn) {
+  return detail::WithKind("plant model", name, std::forward<Fn>(fn), PlantModels{});
+}
+
+}  // namespace quadsmc
