@@ -128,6 +128,51 @@ TEST(Equivalence, GoldenChecksumsOfThePreOptimisationCore) {
   }
 }
 
+TEST(Equivalence, UnitCasesMatchTheReferenceImplementation) {
+  const VehicleParameters p = PaperTable1Parameters();
+  for (const perf_testing::ModelCase& mc : perf_testing::ModelCases()) {
+    const EulerRateModel fast(p, mc.options);
+    const reference::Model ref(p, mc.options);
+    for (const perf_testing::ModelSample& m : perf_testing::ModelSamples()) {
+      EulerRateModel::State a, c;
+      fast.Derivative(m.x, fast.PrepareInput(m.u), m.disturbance, a);
+      ref.Derivative(m.x, ref.PrepareInput(m.u), m.disturbance, c);
+      ASSERT_EQ(0, std::memcmp(a.data(), c.data(), sizeof(double) * 12)) << mc.name;
+    }
+  }
+  for (const ControllerConfig& config : perf_testing::ControllerCases()) {
+    CascadeController fast(config, p, 0.9);
+    reference::Controller ref(config, p, 0.9);
+    for (const perf_testing::ControllerSample& s : perf_testing::ControllerSamples()) {
+      ControlOutput a, r;
+      fast.SampledStep(s.t, 0.005, s.m, s.ref, a);
+      ref.SampledStep(s.t, 0.005, s.m, s.ref, r);
+      perf_testing::Fnv1a ha, hr;
+      perf_testing::HashControlOutput(ha, a);
+      perf_testing::HashControlOutput(hr, r);
+      ASSERT_EQ(ha.value(), hr.value()) << config.name << " t " << s.t;
+    }
+  }
+  for (const perf_testing::DisturbanceCase& dc : perf_testing::DisturbanceCases()) {
+    const DisturbanceEvaluator fast(dc.spec);
+    for (double t : perf_testing::DisturbanceTimes()) {
+      const Vec6 a = fast.Evaluate(t), c = reference::EvaluateDisturbance(dc.spec, t);
+      ASSERT_EQ(0, std::memcmp(a.data(), c.data(), sizeof(double) * 6)) << dc.name << " " << t;
+    }
+  }
+}
+
+TEST(Equivalence, UnitGoldenChecksums) {
+  if (perf_testing::LibmFingerprint() != perf_testing::kGoldenLibmFingerprint)
+    GTEST_SKIP() << "libm differs from the generating machine's";
+  const std::vector<perf_testing::UnitChecksum> got = perf_testing::UnitChecksums();
+  ASSERT_EQ(got.size(), perf_testing::kGoldenUnitChecksums.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].name, perf_testing::kGoldenUnitChecksums[i].name);
+    EXPECT_EQ(got[i].checksum, perf_testing::kGoldenUnitChecksums[i].checksum) << got[i].name;
+  }
+}
+
 TEST(Equivalence, RandomisedScenariosMatchTheReferenceImplementation) {
   // Seeded draws of plant, gains, initial state, disturbance and reference around the paper's.
   for (int draw = 0; draw < 24; ++draw) {
@@ -155,6 +200,8 @@ TEST(Equivalence, RandomisedScenariosMatchTheReferenceImplementation) {
     }
     const RunResult fast = Optimised(s, c), ref = reference::Run(s, c);
     EXPECT_TRUE(SameRun(fast, ref)) << "draw " << draw;
+    const GoldenCase named = GoldenCases()[60 + static_cast<std::size_t>(draw)];
+    EXPECT_EQ(RunChecksum(fast), RunChecksum(Optimised(named.sim, named.controller))) << named.name;
   }
 }
 
