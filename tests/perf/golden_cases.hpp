@@ -1,7 +1,9 @@
 #pragma once
-// The scenario matrix of the equivalence tests (issue 6): every controller, integrator, timing
-// and SPEC §13 option whose code path the optimised step loop touches. Shared by the golden
-// checksum generator (golden_generate.cpp) and the tests, so both run exactly the same flights.
+// The cases of the equivalence tests: the scenario matrix (every controller, integrator, timing
+// and SPEC §13 option whose code path the optimised step loop touches), 24 randomised flights,
+// and unit cases of the model, controller and disturbance evaluator on fixed seeded inputs.
+// Shared by the golden generator (golden_generate.cpp) and the tests, so both compute exactly the
+// same values. Every checksum of a run goes through RunChecksum.
 
 #include <cmath>
 #include <cstdint>
@@ -70,9 +72,9 @@ class SeededUniform {
   std::mt19937_64 rng_;
 };
 
-/// Checksum of everything a run reports except the spectral share, whose FFT changed in issue 6
-/// (compared separately with a tolerance): status, reason, end time, steps, every logged value
-/// and every other metric.
+/// Checksum of everything a run reports but its divergence message and spectral shares (their FFT
+/// changed its rounding: HfShares, compared with a tolerance): status, reason, end time, steps,
+/// every logged value and every other metric.
 inline std::uint64_t RunChecksum(const RunResult& r) {
   Fnv1a h;
   h.Size(static_cast<std::size_t>(r.status));
@@ -408,7 +410,8 @@ inline void HashControlOutput(Fnv1a& h, const ControlOutput& o) {
   h.Bytes(o.u.data(), sizeof(double) * 4);
   for (const Vec6* v : {&o.integral_rate, &t.sliding, &t.integral, &t.mu1, &t.mu2})
     h.Bytes(v->data(), sizeof(double) * 6);
-  for (const Vec3* v : {&t.desired_euler, &t.virtual_inputs}) h.Bytes(v->data(), sizeof(double) * 3);
+  for (const Vec3* v : {&t.desired_euler, &t.virtual_inputs})
+    h.Bytes(v->data(), sizeof(double) * 3);
   for (const DerivativeEstimate* d : {&t.roll_derivative, &t.pitch_derivative}) {
     h.Double(d->first);
     h.Double(d->second);
@@ -437,9 +440,10 @@ struct DisturbanceCase {
 /// The paper's disturbance gated and shifted, none, a mixture with steps and two waves on one axis,
 /// and more distinct waves than the evaluator shares.
 inline std::vector<DisturbanceCase> DisturbanceCases() {
-  std::vector<DisturbanceCase> cases = {{"disturbance/paper", PaperDisturbance()},
-                                        {"disturbance/paper-shifted-3", PaperDisturbance(true, 3.0)},
-                                        {"disturbance/none", {}}};
+  std::vector<DisturbanceCase> cases = {
+      {"disturbance/paper", PaperDisturbance()},
+      {"disturbance/paper-shifted-3", PaperDisturbance(true, 3.0)},
+      {"disturbance/none", {}}};
   DisturbanceSpec mixed = PaperDisturbance(false, 1.0);
   mixed.scale = -0.7;
   mixed.components.push_back({kY, DisturbanceShape::kStep, -0.6, 1.0, 0.0, 2.0, 3.0, false});

@@ -100,8 +100,9 @@ int main(int argc, char** argv) {
   }
   print("};\n");
   if (stale) {
-    std::fprintf(stderr, "nothing written: fix the library, or pass --all after an intended "
-                         "change of results\n");
+    std::fprintf(stderr,
+                 "nothing written: fix the library, or pass --all after an intended "
+                 "change of results\n");
     return 1;
   }
   std::fputs(out.c_str(), stdout);

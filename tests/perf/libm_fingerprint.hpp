@@ -1,8 +1,8 @@
 #pragma once
 // Golden checksums hold only where the C library's sin, cos, exp, atan, sqrt, pow and fmod give
 // the results they gave on the generating machine. This fingerprint hashes their results on a
-// fixed set of arguments; a mismatch makes the golden test skip (the reference-implementation
-// comparison of equivalence_test.cpp still runs everywhere).
+// fixed set of arguments; a mismatch makes the golden tests skip (equivalence_test.cpp says what
+// still checks the physics then).
 
 #include <cmath>
 #include <cstdint>

@@ -1,23 +1,48 @@
-// The spectral share (FFTW's real FFT) against Eigen's kissfft (the pre-optimisation
-// code, reference_sim.cpp) and against a direct O(n^2) DFT in long double. Same definition
-// (zero padding to a power of two, one-sided bins 1..N/2, bin k above the cutoff when
-// k / (N h) > cutoff), so the shares agree to rounding.
+// The spectral share (FFTW's real FFT) against Eigen's kissfft (the FFT of the pre-optimisation
+// core, kept below as a second, independent FFT) and against a direct O(n^2) DFT in long double.
+// Same definition (zero padding to a power of two, one-sided bins 1..N/2, bin k above the cutoff
+// when k / (N h) > cutoff), so the shares agree to rounding.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <random>
 #include <thread>
+#include <unsupported/Eigen/FFT>
 #include <vector>
 
 #include "quadsmc/common/types.hpp"
 #include "quadsmc/metrics/metrics.hpp"
-#include "reference_sim.hpp"
 
 namespace quadsmc {
 namespace {
 
-// See equivalence_test.cpp: a few 1e-14 expected, 1e-12 allowed.
+// See kHfShareTolerance in golden_value.hpp: a few 1e-14 expected, 1e-12 allowed.
 constexpr double kTolerance = 1e-12;
+
+/// HighFrequencyPowerShare of the pre-optimisation core: the same definition computed with
+/// Eigen's kissfft on the zero-padded window.
+double KissShare(const double* x, std::size_t n, double sample_period, double cutoff_hz) {
+  if (n < 4) return 0.0;
+  std::size_t padded = 1;
+  while (padded < n) padded <<= 1;
+  std::vector<double> v(padded, 0.0);
+  double mean = 0.0;
+  for (std::size_t k = 0; k < n; ++k) mean += x[k];
+  mean /= static_cast<double>(n);
+  for (std::size_t k = 0; k < n; ++k) v[k] = x[k] - mean;
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> spectrum;
+  fft.fwd(spectrum, v);
+  double total = 0.0, high = 0.0;
+  const double df = 1.0 / (static_cast<double>(padded) * sample_period);
+  for (std::size_t k = 1; k <= padded / 2; ++k) {
+    const double power = std::norm(spectrum[k]);
+    total += power;
+    if (static_cast<double>(k) * df > cutoff_hz) high += power;
+  }
+  return total > 0.0 ? high / total : 0.0;
+}
 
 /// The share by the definition, with a direct DFT accumulated in long double (64-bit mantissa):
 /// independent of both FFTs, and exact to ~1e-16 relative for these lengths.
@@ -77,7 +102,7 @@ TEST(SpectralShare, AgreesWithKissfftOverLengthsAndSignals) {
       const std::vector<double> x = Signal(n, h, rng, kind);
       for (double cutoff : {10.0, 3.0, 49.0, 1000.0}) {
         const double fast = HighFrequencyPowerShare(x.data(), n, 1, h, cutoff);
-        const double kiss = reference::KissHighFrequencyPowerShare(x.data(), n, 1, h, cutoff);
+        const double kiss = KissShare(x.data(), n, h, cutoff);
         EXPECT_NEAR(fast, kiss, kTolerance)
             << "n " << n << " kind " << kind << " cutoff " << cutoff;
       }
@@ -92,7 +117,7 @@ TEST(SpectralShare, LongWindowBeyondThePlanCacheAgreesWithKissfft) {
   const std::vector<double> x = Signal(n, 0.001, rng, 0);
   for (int repeat = 0; repeat < 2; ++repeat)
     EXPECT_NEAR(HighFrequencyPowerShare(x.data(), n, 1, 0.001, 10.0),
-                reference::KissHighFrequencyPowerShare(x.data(), n, 1, 0.001, 10.0), kTolerance);
+                KissShare(x.data(), n, 0.001, 10.0), kTolerance);
 }
 
 TEST(SpectralShare, AgreesWithADirectDft) {
