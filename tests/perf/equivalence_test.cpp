@@ -111,23 +111,20 @@ TEST(Equivalence, ModelRightHandSideWithSharedTrigEqualsThePlainOverload) {
   }
 }
 
-TEST(Equivalence, ControllerWithSharedTrigEqualsThePlainOverload) {
+TEST(Equivalence, ControllerSampledStepOutputsWhatEvaluateGivesWithTheHeldIntegral) {
+  // Both timings share one evaluation: SampledStep's output is Evaluate's with the integral
+  // states held by the controller, bit for bit, and Evaluate changes nothing (twice, same bits),
+  // whatever reference yaw the controller saw before (its yaw trigonometry is cached).
   const VehicleParameters p = PaperTable1Parameters();
   for (const ControllerConfig& config : ControllerCases()) {
-    CascadeController shared(config, p, 0.9), plain(config, p, 0.9);
+    CascadeController controller(config, p, 0.9);
     for (const ControllerSample& s : ControllerSamples()) {
-      ControllerTrig trig;
-      trig.attitude = EulerTrigOf(s.m.euler[0], s.m.euler[1], s.m.euler[2]);
-      trig.cos_yaw_d = std::cos(s.ref.yaw);
-      trig.sin_yaw_d = std::sin(s.ref.yaw);
-      // Evaluate alone (pure, with the memories committed so far), then a whole sampled step.
-      ControlOutput a, b;
-      shared.Evaluate(s.t, s.m, trig, s.ref, shared.integral(), a);
-      plain.Evaluate(s.t, s.m, s.ref, plain.integral(), b);
+      ControlOutput a, b, c;
+      controller.Evaluate(s.t, s.m, s.ref, controller.integral(), a);
+      controller.Evaluate(s.t, s.m, s.ref, controller.integral(), b);
       ASSERT_EQ(OutputChecksum(a), OutputChecksum(b)) << config.name << " Evaluate t " << s.t;
-      shared.SampledStep(s.t, 0.005, s.m, trig, s.ref, a);
-      plain.SampledStep(s.t, 0.005, s.m, s.ref, b);
-      ASSERT_EQ(OutputChecksum(a), OutputChecksum(b)) << config.name << " SampledStep t " << s.t;
+      controller.SampledStep(s.t, 0.005, s.m, s.ref, c);
+      ASSERT_EQ(OutputChecksum(a), OutputChecksum(c)) << config.name << " SampledStep t " << s.t;
     }
   }
 }

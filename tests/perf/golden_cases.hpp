@@ -82,9 +82,9 @@ inline std::uint64_t RunChecksum(const RunResult& r) {
   h.Double(r.end_time);
   h.Size(r.steps);
   h.Size(r.log.size());
-  std::vector<double> flat(kLogColumnCount);
+  std::vector<double> flat(static_cast<std::size_t>(r.layout->size()));
   for (const LogRow& row : r.log) {
-    FlattenLogRow(row, flat.data());
+    r.layout->Flatten(row, flat.data());
     h.Bytes(flat.data(), flat.size() * sizeof(double));
   }
   for (const WindowMetrics& w : r.metrics.windows) {
@@ -397,6 +397,7 @@ inline std::vector<ControllerSample> ControllerSamples() {
     s.m.velocity = uniform.Vector(-1, 1);
     s.m.euler = uniform.Vector(Vec3(-0.5, -0.5, -4), Vec3(0.5, 0.5, 4));
     s.m.euler_rates = uniform.Vector(-1, 1);
+    s.m.trig = EulerTrigOf(s.m.euler[0], s.m.euler[1], s.m.euler[2]);
     s.ref = SampleReference(PaperTrajectory{}, s.t);
     s.ref.yaw = i % 5 == 0 ? 0.0 : i % 5 == 1 ? -0.0 : uniform(-1, 1);
     s.ref.yaw_rate = uniform(-0.1, 0.1);
