@@ -19,15 +19,21 @@ inline const std::vector<LogRow>& PaperFlightRows() {
   return rows;
 }
 
-inline VehicleMeasurement MeasurementOf(const LogRow& r) {
-  VehicleMeasurement m;
+/// The quantities of a logged instant.
+inline InitialCondition QuantitiesOf(const LogRow& r) {
+  InitialCondition c;
   for (int i = 0; i < 3; ++i) {
-    m.position[i] = r.position[static_cast<std::size_t>(i)];
-    m.velocity[i] = r.velocity[static_cast<std::size_t>(i)];
-    m.euler[i] = r.euler[static_cast<std::size_t>(i)];
-    m.euler_rates[i] = r.euler_rates[static_cast<std::size_t>(i)];
+    c.position[i] = r.position[static_cast<std::size_t>(i)];
+    c.velocity[i] = r.velocity[static_cast<std::size_t>(i)];
+    c.euler[i] = r.euler[static_cast<std::size_t>(i)];
+    c.euler_rates[i] = r.euler_rates[static_cast<std::size_t>(i)];
   }
-  return m;
+  return c;
+}
+
+/// What a controller measures at a logged instant.
+inline VehicleMeasurement MeasurementOf(const LogRow& r) {
+  return VehicleMeasurement::Of(QuantitiesOf(r));
 }
 
 using State = EulerRateModel::State;
@@ -36,7 +42,7 @@ using State = EulerRateModel::State;
 inline std::vector<State> FlightStates() {
   std::vector<State> xs;
   const EulerRateModel model(PaperTable1Parameters(), ModelOptions{});
-  for (const LogRow& r : PaperFlightRows()) xs.push_back(model.StateFrom(MeasurementOf(r)));
+  for (const LogRow& r : PaperFlightRows()) xs.push_back(model.StateFrom(QuantitiesOf(r)));
   return xs;
 }
 

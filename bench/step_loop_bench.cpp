@@ -1,10 +1,11 @@
-// The kernels as the optimised step loop calls them (issue 6): the right-hand side and the
-// controller with the trigonometry they share, and one integrator step per method.
+// The kernels as the step loop calls them: the right-hand side with the trigonometry it shares
+// with the measurement, one integrator step per method, and the public step API.
 #include <benchmark/benchmark.h>
 
 #include "bench_common.hpp"
 #include "quadsmc/disturbance/disturbance.hpp"
 #include "quadsmc/model/euler_rate_model.hpp"
+#include "quadsmc/simulation/simulation.hpp"
 
 namespace quadsmc::bench {
 namespace {
@@ -30,37 +31,25 @@ void BM_ModelRhsSharedTrig(benchmark::State& st) {
 }
 BENCHMARK(BM_ModelRhsSharedTrig);
 
-/// The same as the step loop calls it: cos(phi), cos(theta) shared with the plant, the yaw
-/// reference's trigonometry computed once a run.
-void BM_ControllerStepSharedTrig(benchmark::State& st) {
-  const ControllerConfig config = LawConfig(static_cast<int>(st.range(0)));
-  st.SetLabel(config.name);
-  CascadeController ctrl(config, PaperTable1Parameters());
-  std::vector<VehicleMeasurement> ms;
-  std::vector<ReferenceSample> refs;
-  std::vector<ControllerTrig> trig;
-  for (const LogRow& r : PaperFlightRows()) {
-    ms.push_back(MeasurementOf(r));
-    refs.push_back(SampleReference(PaperTrajectory{}, r.t));
-    ControllerTrig t;
-    t.attitude = EulerTrigOf(ms.back().euler[0], ms.back().euler[1], ms.back().euler[2]);
-    trig.push_back(t);
-  }
-  ControlOutput out;
-  std::size_t i = 0, k = 0;
+/// One control period through the public step API (Simulation::Step, one virtual call per
+/// period), against the same flight run to the end in one call (BM_PaperFlight): the price of
+/// stepping from outside, e.g. from bindings.
+void BM_StepApiPaperFlight(benchmark::State& st) {
+  SimulationConfig cfg;
+  cfg.keep_log = false;
+  Simulation sim(cfg, AsosmcTable2());
+  std::size_t steps = 0;
   for (auto _ : st) {
-    ctrl.SampledStep(0.005 * static_cast<double>(k++), 0.005, ms[i], trig[i], refs[i], out);
-    benchmark::DoNotOptimize(out.u.data());
-    benchmark::ClobberMemory();
-    if (++i == ms.size()) {
-      i = 0;
-      ctrl.Reset();
-      k = 0;
+    sim.Prepare();
+    while (sim.Step()) {
     }
+    steps += sim.Finish().steps;
   }
   st.SetItemsProcessed(st.iterations());
+  st.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ControllerStepSharedTrig)->DenseRange(0, 2);
+BENCHMARK(BM_StepApiPaperFlight)->Unit(benchmark::kMillisecond);
 
 /// One fixed step h = 5 ms of each integrator on the plant (held input, paper disturbance on),
 /// as the sampled step loop does it: stage trigonometry once, d(t) from DisturbanceEvaluator.

@@ -53,6 +53,13 @@ inline CascadeController MakeController(std::type_identity<CascadeController>,
   return CascadeController(c, s.nominal, s.model.yaw_input_coefficient);
 }
 
+/// The named presets of each controller kind (`quadsmc list`, the conformance tests).
+inline std::vector<ControllerConfig> ControllerPresets(std::type_identity<CascadeController>) {
+  std::vector<ControllerConfig> presets;
+  for (const std::string& name : ControllerPresetNames()) presets.push_back(*ControllerPreset(name));
+  return presets;
+}
+
 /// The name and help line of one registered kind.
 struct KindInfo {
   std::string_view name;
