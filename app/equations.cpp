@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/model/euler_rate_coefficients.hpp"
 #include "quadsmc/model/mixer.hpp"
 #include "quadsmc/scenario/names.hpp"
 
@@ -28,14 +29,13 @@ std::string Term(double coefficient, const std::string& what) {
 void Plant(std::ostream& o, const SimulationConfig& sim) {
   const VehicleParameters& p = sim.plant;
   const ModelOptions& m = sim.model;
-  const double g = m.gravity == GravitySign::kZUp ? -p.gravity : p.gravity;
-  const double pitch_gyro =
-      (m.pitch_gyro == PitchGyroSign::kPhysical ? 1.0 : -1.0) * p.rotor_inertia / p.inertia_y;
-  const double yaw_drag =
-      p.drag[5] * (m.yaw_drag == YawDragForm::kWithArm ? p.arm_length : 1.0) / p.inertia_z;
+  // The coefficients the plant integrates, from the same function (docs/model.md §2).
+  const EulerRateCoefficients k = EulerRateCoefficientsOf(p, m);
+  const double g = k.gravity_signed;
   const bool accel = m.disturbance_mode == DisturbanceMode::kAcceleration;
-  auto dist = [&](const char* axis, double inertia_or_mass) {
-    return accel ? std::string(" + d_") + axis : " + " + D(1.0 / inertia_or_mass) + " d_" + axis;
+  auto dist = [&](const char* axis, int i) {
+    return accel ? std::string(" + d_") + axis
+                 : " + " + D(k.disturbance_gain[i]) + " d_" + axis;
   };
   o << "## Plant (SPEC §2, Euler-rate model)\n\n"
     << "State X = [x y z phi theta psi x' y' z' p q r], with p = phi', q = theta', r = psi' "
@@ -45,21 +45,18 @@ void Plant(std::ostream& o, const SimulationConfig& sim) {
     << " kg m^2, g = " << F(p.gravity) << " m/s^2, drag r = (" << F(p.drag[0]) << ", "
     << F(p.drag[1]) << ", " << F(p.drag[2]) << ", " << F(p.drag[3]) << ", " << F(p.drag[4]) << ", "
     << F(p.drag[5]) << ").\n\n```\n"
-    << "x''     = " << D(1.0 / p.mass) << " u1 (cos phi sin theta cos psi + sin phi sin psi)"
-    << Term(-p.drag[0] / p.mass, "x'") << dist("x", p.mass) << "\n"
-    << "y''     = " << D(1.0 / p.mass) << " u1 (cos phi sin theta sin psi - sin phi cos psi)"
-    << Term(-p.drag[1] / p.mass, "y'") << dist("y", p.mass) << "\n"
-    << "z''     = " << D(1.0 / p.mass) << " u1 cos phi cos theta" << (g < 0 ? " - " : " + ")
-    << F(std::abs(g)) << Term(-p.drag[2] / p.mass, "z'") << dist("z", p.mass) << "\n"
-    << "phi''   =" << Term((p.inertia_y - p.inertia_z) / p.inertia_x, "q r")
-    << Term(-p.rotor_inertia / p.inertia_x, "q omega") << Term(p.arm_length / p.inertia_x, "u2")
-    << Term(-p.drag[3] * p.arm_length / p.inertia_x, "p") << dist("phi", p.inertia_x) << "\n"
-    << "theta'' =" << Term((p.inertia_z - p.inertia_x) / p.inertia_y, "p r")
-    << Term(pitch_gyro, "p omega") << Term(p.arm_length / p.inertia_y, "u3")
-    << Term(-p.drag[4] * p.arm_length / p.inertia_y, "q") << dist("theta", p.inertia_y) << "\n"
-    << "psi''   =" << Term((p.inertia_x - p.inertia_y) / p.inertia_z, "p q")
-    << Term(m.yaw_input_coefficient / p.inertia_z, "u4") << Term(-yaw_drag, "r")
-    << dist("psi", p.inertia_z) << "\n```\n\n"
+    << "x''     = " << D(k.inv_mass) << " u1 (cos phi sin theta cos psi + sin phi sin psi)"
+    << Term(-k.lin_drag_over_mass[0], "x'") << dist("x", 0) << "\n"
+    << "y''     = " << D(k.inv_mass) << " u1 (cos phi sin theta sin psi - sin phi cos psi)"
+    << Term(-k.lin_drag_over_mass[1], "y'") << dist("y", 1) << "\n"
+    << "z''     = " << D(k.inv_mass) << " u1 cos phi cos theta" << (g < 0 ? " - " : " + ")
+    << F(std::abs(g)) << Term(-k.lin_drag_over_mass[2], "z'") << dist("z", 2) << "\n"
+    << "phi''   =" << Term(k.roll_coupling, "q r") << Term(k.roll_gyro, "q omega")
+    << Term(k.roll_input, "u2") << Term(-k.roll_drag, "p") << dist("phi", 3) << "\n"
+    << "theta'' =" << Term(k.pitch_coupling, "p r") << Term(k.pitch_gyro, "p omega")
+    << Term(k.pitch_input, "u3") << Term(-k.pitch_drag, "q") << dist("theta", 4) << "\n"
+    << "psi''   =" << Term(k.yaw_coupling, "p q") << Term(k.yaw_input, "u4")
+    << Term(-k.yaw_drag, "r") << dist("psi", 5) << "\n```\n\n"
     << "Options in force: gravity " << sc::EnumName(m.gravity) << ", pitch gyroscopic sign "
     << sc::EnumName(m.pitch_gyro) << ", yaw input coefficient c = " << F(m.yaw_input_coefficient)
     << ", yaw drag " << sc::EnumName(m.yaw_drag) << ", disturbance as "
@@ -104,8 +101,8 @@ void Controller(std::ostream& o, const ControllerConfig& c, const VehicleParamet
   };
   const bool literal = c.error_term == EquivalentErrorTerm::kPaperLiteral;
   const std::string e_term = literal ? "e" : "e'";
-  const double yaw_drag =
-      n.drag[5] * (c.yaw_drag == YawDragForm::kWithArm ? n.arm_length : 1.0) / n.inertia_z;
+  // The coefficients the controller's equivalent control uses (docs/model.md §6).
+  const EulerRateCoefficients k = EulerRateCoefficientsOf(n, model, c.yaw_drag);
   o << "### Controller `" << c.name << "` (law " << sc::EnumName(c.law) << ")\n\n"
     << "Sliding surfaces s_i = c_i e_i + e_i' with c = " << arr(c.surface_slope)
     << " for (x, y, z, roll, pitch, yaw) (SPEC §5). Equivalent control with the nominal "
@@ -113,11 +110,11 @@ void Controller(std::ostream& o, const ControllerConfig& c, const VehicleParamet
     << e_term << " (SPEC §6):\n\n```\n";
   const auto& cs = c.surface_slope;
   o << "u_x = " << F(n.mass) << " [ -" << F(cs[0]) << " " << e_term << "_x + x_d''"
-    << Term(n.drag[0] / n.mass, "x'") << " + R_1 ]\n"
+    << Term(k.drag_per_mass[0], "x'") << " + R_1 ]\n"
     << "u_y = " << F(n.mass) << " [ -" << F(cs[1]) << " " << e_term << "_y + y_d''"
-    << Term(n.drag[1] / n.mass, "y'") << " + R_2 ]\n"
+    << Term(k.drag_per_mass[1], "y'") << " + R_2 ]\n"
     << "u_z = " << F(n.mass) << " [ -" << F(cs[2]) << " " << e_term << "_z + z_d'' + "
-    << F(n.gravity) << Term(n.drag[2] / n.mass, "z'") << " + R_3 ]\n"
+    << F(n.gravity) << Term(k.drag_per_mass[2], "z'") << " + R_3 ]\n"
     << "theta_d = atan((u_x cos psi_d + u_y sin psi_d) / u_z)\n"
     << "phi_d   = atan(cos theta_d (u_x sin psi_d - u_y cos psi_d) / u_z)\n"
     << "u1 = "
@@ -125,15 +122,13 @@ void Controller(std::ostream& o, const ControllerConfig& c, const VehicleParamet
         : c.thrust_angles == ThrustAngles::kDesired ? "u_z / (cos phi_d cos theta_d)"
                                                     : "u_z / (cos phi cos theta)")
     << "\n"
-    << "u2 = " << D(n.inertia_x / n.arm_length) << " [ -" << F(cs[3]) << " " << e_term
-    << "_phi + phi_d''" << Term(-(n.inertia_y - n.inertia_z) / n.inertia_x, "q r")
-    << Term(n.drag[3] * n.arm_length / n.inertia_x, "p") << " + R_4 ]\n"
-    << "u3 = " << D(n.inertia_y / n.arm_length) << " [ -" << F(cs[4]) << " " << e_term
-    << "_theta + theta_d''" << Term(-(n.inertia_z - n.inertia_x) / n.inertia_y, "p r")
-    << Term(n.drag[4] * n.arm_length / n.inertia_y, "q") << " + R_5 ]\n"
-    << "u4 = " << D(n.inertia_z / model.yaw_input_coefficient) << " [ -" << F(cs[5]) << " "
-    << e_term << "_psi + psi_d''" << Term(-(n.inertia_x - n.inertia_y) / n.inertia_z, "p q")
-    << Term(yaw_drag, "r") << " + R_6 ]\n```\n\n";
+    << "u2 = " << D(k.roll_scale) << " [ -" << F(cs[3]) << " " << e_term << "_phi + phi_d''"
+    << Term(-k.roll_coupling, "q r") << Term(k.roll_drag, "p") << " + R_4 ]\n"
+    << "u3 = " << D(k.pitch_scale) << " [ -" << F(cs[4]) << " " << e_term
+    << "_theta + theta_d''" << Term(-k.pitch_coupling, "p r") << Term(k.pitch_drag, "q")
+    << " + R_5 ]\n"
+    << "u4 = " << D(k.yaw_scale) << " [ -" << F(cs[5]) << " " << e_term << "_psi + psi_d''"
+    << Term(-k.yaw_coupling, "p q") << Term(k.yaw_drag, "r") << " + R_6 ]\n```\n\n";
   o << "Desired-angle derivatives: " << sc::EnumName(c.desired_derivative);
   if (c.desired_derivative == DesiredAngleDerivative::kCommandFilter)
     o << " (w_n = " << F(c.filter_natural_frequency) << " rad/s)";
