@@ -7,6 +7,7 @@
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/scenario/names.hpp"
 #include "quadsmc/scenario/scenario.hpp"
+#include "quadsmc/simulation/registry.hpp"
 
 namespace quadsmc::cli {
 namespace {
@@ -31,11 +32,33 @@ void AddEnum(json& j, std::ostream* out) {
   }
 }
 
+/// The kinds of one registry list, with their help lines.
+void AddKinds(json& j, std::ostream* out, const char* key, const char* title,
+              const std::vector<KindInfo>& kinds) {
+  json entries = json::array();
+  if (out) *out << title << "\n";
+  bool first = true;
+  for (const KindInfo& k : kinds) {
+    entries.push_back({{"name", std::string(k.name)}, {"doc", std::string(k.help)}});
+    if (out) {
+      std::string label = std::string(k.name) + (first ? " (default)" : "");
+      label.resize(std::max<std::size_t>(label.size() + 1, 26), ' ');
+      *out << "  " << label << k.help << "\n";
+    }
+    first = false;
+  }
+  j[key] = entries;
+}
+
 }  // namespace
 
 void PrintList(std::ostream& out, bool json_mode) {
   json j;
   std::ostream* text = json_mode ? nullptr : &out;
+  AddKinds(j, text, "plant models", "plant models ([plant] model)", PlantModelKinds());
+  if (text) *text << "\n";
+  AddKinds(j, text, "controller kinds", "controller kinds", ControllerKinds());
+  if (text) *text << "\n";
   json vehicles = json::array();
   if (text) *text << "vehicle presets ([vehicle] preset, [plant] preset)\n";
   for (const std::string& name : VehicleParameterPresetNames()) {
