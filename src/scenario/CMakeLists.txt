@@ -2,8 +2,8 @@
 # atomic_file.cpp: the one whole-or-nothing writer of result files (CLI and sweep outputs).
 find_package(tomlplusplus REQUIRED)
 
-add_library(quadsmc_scenario atomic_file.cpp errors.cpp loader.cpp names.cpp paths.cpp text.cpp
-            writer.cpp)
+add_library(quadsmc_scenario atomic_file.cpp errors.cpp loader.cpp names.cpp paths.cpp
+            strict_reader.cpp text.cpp writer.cpp)
 add_library(quadsmc::scenario ALIAS quadsmc_scenario)
 target_include_directories(quadsmc_scenario PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                    $<INSTALL_INTERFACE:include>)

@@ -128,8 +128,18 @@ std::string ValueText(const toml::node& node) {
   return s;
 }
 
+std::string MessageValueText(const toml::node& node, MessageForm form) {
+  if (form == MessageForm::kScenario) return ValueText(node);
+  if (const auto* s = node.as_string()) return "\"" + s->get() + "\"";
+  if (node.is_array()) return "[...]";
+  if (node.is_table()) return "{...}";
+  if (node.is_date() || node.is_time() || node.is_date_time()) return "(value)";
+  return ValueText(node);
+}
+
 ScenarioError MakeError(std::string_view source, const toml::node* where, std::string key_path,
-                        std::string value, std::string allowed, std::string_view detail) {
+                        std::string value, std::string allowed, std::string_view detail,
+                        MessageForm form) {
   std::string src(source);
   std::uint32_t line = 0, column = 0;
   if (where != nullptr) {
@@ -147,7 +157,11 @@ ScenarioError MakeError(std::string_view source, const toml::node* where, std::s
     msg += ": ";
   }
   msg += "error: ";
-  if (!detail.empty()) {
+  if (form == MessageForm::kSweep) {
+    msg += key_path + " = " + value;
+    if (!allowed.empty()) msg += ": must be " + allowed;
+    if (!detail.empty()) msg += (allowed.empty() ? ": " : "; ") + std::string(detail);
+  } else if (!detail.empty()) {
     msg += key_path.empty() ? std::string(detail) : key_path + ": " + std::string(detail);
   } else {
     msg += key_path + " = " + value + ": must be " + allowed;

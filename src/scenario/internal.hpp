@@ -44,8 +44,24 @@ toml::node* FindNamedElement(toml::array& array, std::string_view key);
 /// A node's value as short TOML text for messages ("0.07", "\"ode3\"", "[1, 2]").
 std::string ValueText(const toml::node& node);
 
-/// "file:line:column: " for a node with a source, "" without.
+/// How an error message shows the value and the detail: the scenario's messages and those of
+/// the [sweep] table read alike except here.
+enum class MessageForm {
+  /// "KEY = VALUE: must be ALLOWED", or "KEY: DETAIL" when there is a detail; values in full
+  /// (ValueText).
+  kScenario,
+  /// "KEY = VALUE: must be ALLOWED; DETAIL", each of the last two parts when given; arrays and
+  /// tables shown as [...] and {...}.
+  kSweep,
+};
+
+/// A node's value as message text in `form`.
+std::string MessageValueText(const toml::node& node, MessageForm form);
+
+/// "FILE:LINE:COLUMN: error: ..." for a node with a source ("(--set ...): error: ..." for a
+/// value given by --set), "FILE: error: ..." without; the rest as `form` says.
 ScenarioError MakeError(std::string_view source, const toml::node* where, std::string key_path,
-                        std::string value, std::string allowed, std::string_view detail = {});
+                        std::string value, std::string allowed, std::string_view detail = {},
+                        MessageForm form = MessageForm::kScenario);
 
 }  // namespace quadsmc::scenario::detail

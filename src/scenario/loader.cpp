@@ -2,9 +2,9 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
-#include <type_traits>
 
 #include "internal.hpp"
+#include "strict_reader.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/scenario/names.hpp"
 #include "quadsmc/scenario/number_domain.hpp"
@@ -12,8 +12,10 @@
 namespace quadsmc::scenario {
 namespace {
 
+using detail::Field;
 using detail::MakeError;
 using detail::ValueText;
+using Reader = detail::StrictReader;
 
 using Domain = NumberDomain;  // the set a number must lie in (every number is finite)
 constexpr Domain kFinite{Domain::kFinite};
@@ -24,26 +26,6 @@ constexpr Domain Closed(double lo, double hi) { return {Domain::kClosed, lo, hi}
 constexpr Domain Greater(double lo) { return {Domain::kGreater, lo, 0.0}; }
 constexpr Domain LeftOpen(double lo, double hi) { return {Domain::kLeftOpen, lo, hi}; }
 
-/// One key of a scenario table, declared once: its name, the member of T it sets (which keeps its
-/// value when the key is absent) and, for numbers, the domain every number must lie in. What a
-/// member's type accepts follows from the type: Reader::Read.
-template <class T, class M>
-struct Field {
-  std::string_view key;
-  M T::*member;
-  Domain domain = kFinite;
-};
-// Deduction guides: clang before 17 does not deduce an aggregate's template arguments (P1816).
-template <class T, class M>
-Field(std::string_view, M T::*) -> Field<T, M>;
-template <class T, class M>
-Field(std::string_view, M T::*, Domain) -> Field<T, M>;
-
-const toml::table& EmptyTable() {
-  static const toml::table empty;
-  return empty;
-}
-
 bool IsSafeName(std::string_view s) {
   if (s.empty() || s.size() > 64 || s == "." || s == "..") return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
@@ -52,218 +34,6 @@ bool IsSafeName(std::string_view s) {
   });
 }
 constexpr const char* kSafeNameRule = "1 to 64 characters from A-Z a-z 0-9 _ - . (a file name)";
-
-/// Reads one table of the schema; remembers every key it was asked for, so Finish() can reject
-/// the keys nobody asked for (with the nearest known key as a suggestion).
-class Reader {
- public:
-  Reader(const toml::table& table, std::string path, std::string_view source)
-      : t_(table), path_(std::move(path)), source_(source) {}
-
-  const toml::table& table() const { return t_; }
-  std::string_view source() const { return source_; }
-  const std::string& path() const { return path_; }
-  void set_path(std::string path) { path_ = std::move(path); }
-  std::string Key(std::string_view k) const {
-    return path_.empty() ? std::string(k) : path_ + "." + std::string(k);
-  }
-
-  const toml::node* Get(std::string_view k) {
-    known_.emplace_back(k);
-    return t_.get(k);
-  }
-  bool Has(std::string_view k) const { return t_.contains(k); }
-
-  [[noreturn]] void Fail(const toml::node* where, const std::string& key, std::string value,
-                         std::string allowed, std::string_view detail = {}) const {
-    throw MakeError(source_, where != nullptr ? where : &t_, key, std::move(value),
-                    std::move(allowed), detail);
-  }
-
-  double NumberOf(const toml::node& n, const std::string& key, Domain d) const {
-    double v = 0.0;
-    if (const auto* f = n.as_floating_point())
-      v = f->get();
-    else if (const auto* i = n.as_integer())
-      v = static_cast<double>(i->get());
-    else
-      Fail(&n, key, ValueText(n), "a number (" + d.Describe() + ")");
-    if (!d.Contains(v)) Fail(&n, key, ValueText(n), d.Describe());
-    return v;
-  }
-
-  double Number(std::string_view k, double def, Domain d) {
-    const toml::node* n = Get(k);
-    return n == nullptr ? def : NumberOf(*n, Key(k), d);
-  }
-  std::optional<double> OptionalNumber(std::string_view k, Domain d) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return std::nullopt;
-    return NumberOf(*n, Key(k), d);
-  }
-
-  std::int64_t Integer(std::string_view k, std::int64_t def, std::int64_t lo, std::int64_t hi) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return def;
-    const std::string allowed =
-        "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    const auto* i = n->as_integer();
-    if (i == nullptr) Fail(n, Key(k), ValueText(*n), allowed);
-    if (i->get() < lo || i->get() > hi) Fail(n, Key(k), ValueText(*n), allowed);
-    return i->get();
-  }
-
-  bool Bool(std::string_view k, bool def) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return def;
-    if (!n->is_boolean()) Fail(n, Key(k), ValueText(*n), "true or false");
-    return n->as_boolean()->get();
-  }
-
-  std::string String(std::string_view k, std::string def) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return def;
-    if (!n->is_string()) Fail(n, Key(k), ValueText(*n), "a string");
-    return n->as_string()->get();
-  }
-
-  /// A string from a fixed list (preset names).
-  std::string Choice(std::string_view k, std::string def, const std::vector<std::string>& allowed) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return def;
-    std::string list;
-    for (std::size_t i = 0; i < allowed.size(); ++i)
-      list += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + ("\"" + allowed[i] + "\"");
-    if (!n->is_string()) Fail(n, Key(k), ValueText(*n), list);
-    const std::string v = n->as_string()->get();
-    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-      const std::string near = NearestName(v, allowed);
-      Fail(n, Key(k), ValueText(*n),
-           list + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
-    }
-    return v;
-  }
-
-  template <class E>
-  E Enum(std::string_view k, E def) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return def;
-    const std::string allowed = EnumAllowed<E>();
-    if (!n->is_string()) Fail(n, Key(k), ValueText(*n), allowed);
-    const std::string v = n->as_string()->get();
-    if (auto e = EnumFromName<E>(v)) return *e;
-    std::vector<std::string> names;
-    for (const auto& e : EnumTable<E>()) names.emplace_back(e.name);
-    const std::string near = NearestName(v, names);
-    Fail(n, Key(k), ValueText(*n),
-         allowed + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
-  }
-
-  /// A fixed-length array of numbers.
-  template <std::size_t N>
-  std::array<double, N> Numbers(std::string_view k, const std::array<double, N>& def, Domain d) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return def;
-    const std::string key = Key(k);
-    const auto* a = n->as_array();
-    const std::string allowed =
-        "an array of " + std::to_string(N) + " numbers, each " + d.Describe();
-    if (a == nullptr || a->size() != N) Fail(n, key, ValueText(*n), allowed);
-    std::array<double, N> out{};
-    for (std::size_t i = 0; i < N; ++i)
-      out[i] = NumberOf(*a->get(i), key + "[" + std::to_string(i) + "]", d);
-    return out;
-  }
-
-  /// A per-axis array: in full ([6 numbers]) or partial over `def` ({ z = 12.0 } or { 2 = 12.0 }).
-  AxisArray Axes(std::string_view k, const AxisArray& def, Domain d) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return def;
-    if (!n->is_table()) return Numbers<kNumAxes>(k, def, d);
-    AxisArray out = def;
-    const std::string key = Key(k);
-    for (const auto& [name, value] : *n->as_table()) {
-      const std::string_view s = name.str();
-      std::optional<int> axis;
-      if (auto a = EnumFromName<Axis>(s))
-        axis = static_cast<int>(*a);
-      else if (s.size() == 1 && s[0] >= '0' && s[0] <= '5')
-        axis = s[0] - '0';
-      if (!axis)
-        Fail(&value, key + "." + std::string(s), ValueText(value), "",
-             "unknown axis '" + std::string(s) +
-                 "' in a per-axis override (use x, y, z, roll, pitch, yaw or 0..5)");
-      out[static_cast<std::size_t>(*axis)] =
-          NumberOf(value, key + "[" + std::to_string(*axis) + "]", d);
-    }
-    return out;
-  }
-
-  Vec3 Vector3(std::string_view k, const Vec3& def, Domain d) {
-    const auto a = Numbers<3>(k, {def.x(), def.y(), def.z()}, d);
-    return {a[0], a[1], a[2]};
-  }
-
-  /// The value of key `k` into `v` (kept when absent), as `v`'s type reads: a number in `d`, a
-  /// per-axis array or a 3-vector of numbers in `d`, a boolean, a string, an enum's name.
-  void Read(std::string_view k, double& v, Domain d) { v = Number(k, v, d); }
-  void Read(std::string_view k, AxisArray& v, Domain d) { v = Axes(k, v, d); }
-  void Read(std::string_view k, Vec3& v, Domain d) { v = Vector3(k, v, d); }
-  void Read(std::string_view k, bool& v, Domain) { v = Bool(k, v); }
-  void Read(std::string_view k, std::string& v, Domain) { v = String(k, v); }
-  template <class E>
-  requires std::is_enum_v<E>
-  void Read(std::string_view k, E& v, Domain) { v = Enum(k, v); }
-
-  /// Reads each field into `object`, in the order given (the order errors are found in).
-  template <class T, class... M>
-  void Fields(T& object, const Field<T, M>&... fields) {
-    (Read(fields.key, object.*fields.member, fields.domain), ...);
-  }
-
-  /// A sub-table (an empty one when absent).
-  Reader Sub(std::string_view k) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return Reader(EmptyTable(), Key(k), source_);
-    if (!n->is_table()) Fail(n, Key(k), ValueText(*n), "a table");
-    return Reader(*n->as_table(), Key(k), source_);
-  }
-
-  /// An array of tables; nullptr when absent.
-  const toml::array* TableArray(std::string_view k) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return nullptr;
-    const auto* a = n->as_array();
-    if (a == nullptr || !a->is_array_of_tables())
-      if (!(a != nullptr && a->empty()))
-        Fail(n, Key(k), ValueText(*n), "an array of tables ([[" + Key(k) + "]])");
-    return a;
-  }
-
-  /// Rejects every key of the table that no getter asked for.
-  void Finish() const {
-    for (const auto& [name, value] : t_) {
-      const std::string k(name.str());
-      if (std::find(known_.begin(), known_.end(), k) != known_.end()) continue;
-      const std::string near = NearestName(k, known_);
-      std::string detail = "unknown key";
-      if (!near.empty()) detail += " (did you mean '" + Key(near) + "'?)";
-      std::vector<std::string> sorted = known_;
-      std::sort(sorted.begin(), sorted.end());
-      sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
-      std::string list;
-      for (const std::string& s : sorted) list += (list.empty() ? "" : ", ") + s;
-      detail += "; allowed here: " + list;
-      Fail(&value, Key(k), ValueText(value), "", detail);
-    }
-  }
-
- private:
-  const toml::table& t_;
-  std::string path_;
-  std::string_view source_;
-  std::vector<std::string> known_;
-};
 
 void ReadVehicleFields(Reader& r, VehicleParameters& p) {
   using V = VehicleParameters;

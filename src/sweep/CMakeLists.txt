@@ -7,6 +7,9 @@ add_library(quadsmc_sweep random.cpp results.cpp spec.cpp statistics.cpp sweep.c
 add_library(quadsmc::sweep ALIAS quadsmc_sweep)
 target_include_directories(quadsmc_sweep PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                 $<INSTALL_INTERFACE:include>)
+# src/ for scenario/strict_reader.hpp, the scenario library's strict table reader (not installed):
+# the [sweep] table is read by the same reader as the rest of the file.
+target_include_directories(quadsmc_sweep PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(quadsmc_sweep PUBLIC quadsmc_scenario Threads::Threads
                                     PRIVATE nlohmann_json::nlohmann_json)
 target_compile_features(quadsmc_sweep PUBLIC cxx_std_20)

@@ -11,6 +11,7 @@
 #include "quadsmc/scenario/scenario.hpp"
 #include "quadsmc/sweep/random.hpp"
 #include "quadsmc/sweep/results.hpp"
+#include "scenario/strict_reader.hpp"
 
 namespace quadsmc::sweep {
 namespace {
@@ -21,118 +22,17 @@ using scenario::ScenarioError;
 /// inverse-CDF draw loses its precision (the bounds sit about 7 standard deviations out).
 constexpr double kMinTruncatedMass = 1e-12;
 
+/// The detail of a message about a missing bound or parameter of a distribution.
+constexpr std::string_view kRequired = "required for this distribution";
+
 std::string Quote(std::string_view s) { return "\"" + std::string(s) + "\""; }
 
-/// Short TOML-like text of a node for messages.
-std::string NodeText(const toml::node& n) {
-  if (const auto* s = n.as_string()) return Quote(s->get());
-  if (const auto* f = n.as_floating_point()) return FormatDouble(f->get());
-  if (const auto* i = n.as_integer()) return std::to_string(i->get());
-  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
-  if (n.is_array()) return "[...]";
-  if (n.is_table()) return "{...}";
-  return "(value)";
+using Reader = scenario::detail::StrictReader;
+
+/// A reader of a table of the [sweep] schema (messages in the sweep's form).
+Reader SweepReader(const toml::table& t, std::string path, std::string_view source) {
+  return Reader(t, std::move(path), source, scenario::detail::MessageForm::kSweep);
 }
-
-/// "FILE:LINE:COLUMN: KEY = VALUE: must be ALLOWED" (the scenario library's message form).
-[[noreturn]] void Fail(std::string_view source, const toml::node* where, const std::string& key,
-                       const std::string& value, const std::string& allowed,
-                       const std::string& detail = {}) {
-  std::uint32_t line = 0, column = 0;
-  std::string src(source);
-  if (where != nullptr) {
-    const toml::source_region& r = where->source();
-    if (r.path && !r.path->empty()) src = *r.path;  // a value given by --set names the --set
-    line = r.begin.line;
-    column = r.begin.column;
-  }
-  std::string msg;
-  if (src.rfind("--set", 0) == 0) {
-    msg = "(" + src + ")";
-  } else {
-    msg = src;
-    if (line > 0) msg += ":" + std::to_string(line) + ":" + std::to_string(column);
-  }
-  msg += ": error: " + key + " = " + value;
-  if (!allowed.empty()) msg += ": must be " + allowed;
-  if (!detail.empty()) msg += (allowed.empty() ? ": " : "; ") + detail;
-  throw ScenarioError(msg, src, line, column, key, value, allowed);
-}
-
-/// Reads one table of the sweep schema, remembering the keys asked for (unknown keys are errors).
-class Reader {
- public:
-  Reader(const toml::table& t, std::string path, std::string_view source)
-      : t_(t), path_(std::move(path)), source_(source) {}
-
-  std::string Key(std::string_view k) const { return path_ + "." + std::string(k); }
-  const toml::node* Get(std::string_view k) {
-    known_.emplace_back(k);
-    return t_.get(k);
-  }
-  const toml::table& table() const { return t_; }
-  std::string_view source() const { return source_; }
-
-  [[noreturn]] void FailAt(const toml::node* n, std::string_view k, const std::string& allowed,
-                           const std::string& detail = {}) const {
-    Fail(source_, n != nullptr ? n : &t_, Key(k), n != nullptr ? NodeText(*n) : "(missing)",
-         allowed, detail);
-  }
-
-  double Number(std::string_view k, const std::string& what) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) FailAt(n, k, what, "required for this distribution");
-    double v = 0.0;
-    if (const auto* f = n->as_floating_point())
-      v = f->get();
-    else if (const auto* i = n->as_integer())
-      v = static_cast<double>(i->get());
-    else
-      FailAt(n, k, what);
-    if (!std::isfinite(v)) FailAt(n, k, what);
-    return v;
-  }
-
-  std::int64_t Integer(std::string_view k, std::int64_t def, std::int64_t lo, std::int64_t hi,
-                       const std::string& note = {}) {
-    const toml::node* n = Get(k);
-    if (n == nullptr) return def;
-    const std::string allowed =
-        "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" + note;
-    const auto* i = n->as_integer();
-    if (i == nullptr || i->get() < lo || i->get() > hi) FailAt(n, k, allowed);
-    return i->get();
-  }
-
-  std::string String(std::string_view k) {
-    const toml::node* n = Get(k);
-    if (n == nullptr || !n->is_string()) FailAt(n, k, "a string");
-    return n->as_string()->get();
-  }
-
-  void Finish() const {
-    for (const auto& [name, value] : t_) {
-      const std::string k(name.str());
-      if (std::find(known_.begin(), known_.end(), k) != known_.end()) continue;
-      std::vector<std::string> sorted = known_;
-      std::sort(sorted.begin(), sorted.end());
-      sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
-      const std::string near = scenario::NearestName(k, sorted);
-      std::string detail = "unknown key";
-      if (!near.empty()) detail += " (did you mean '" + Key(near) + "'?)";
-      std::string list;
-      for (const std::string& s : sorted) list += (list.empty() ? "" : ", ") + s;
-      detail += "; allowed here: " + list;
-      Fail(source_, &value, Key(k), NodeText(value), "", detail);
-    }
-  }
-
- private:
-  const toml::table& t_;
-  std::string path_;
-  std::string_view source_;
-  std::vector<std::string> known_;
-};
 
 /// The node a scenario key path names in a fully explicit (effective) table, or nullptr.
 /// Same syntax as scenario::ApplyOverride: keys, [i] indices, array-of-table elements by name,
@@ -187,21 +87,21 @@ const toml::node* FindKey(const toml::table& root, std::string_view path) {
 }
 
 /// Tries `key = toml_text` on a copy of the effective scenario; rethrows the scenario library's
-/// complaint as an error of the sweep entry.
-void TryValue(const toml::table& effective, std::string_view source, const std::string& key,
-              const std::string& toml_text, const std::string& entry, const toml::node* where) {
+/// complaint as an error at the `key` of the entry `r` reads.
+void TryValue(const toml::table& effective, const Reader& r, const std::string& key,
+              const std::string& toml_text) {
   try {
     toml::table t = effective;
     scenario::ApplyOverride(t, key, toml_text);
-    (void)scenario::ScenarioFromTable(t, source);
+    (void)scenario::ScenarioFromTable(t, r.source());
   } catch (const ScenarioError& e) {
     // The scenario library's message without its location (that of a trial value, not the
     // user's): "plant.mas: unknown key (did you mean 'plant.mass'?); allowed here: ...".
     std::string detail = e.what();
     const std::size_t at = detail.find("error: ");
     if (at != std::string::npos) detail = detail.substr(at + 7);
-    Fail(source, where, entry + ".key", Quote(key), "",
-         "the scenario rejects " + key + " = " + toml_text + ": " + detail);
+    r.FailAt(r.table().get("key"), "key", "",
+             "the scenario rejects " + key + " = " + toml_text + ": " + detail);
   }
 }
 
@@ -257,32 +157,30 @@ DistributionKind ReadKind(Reader& r) {
   r.FailAt(n, "distribution", allowed, near.empty() ? "" : "did you mean \"" + near + "\"?");
 }
 
-ParameterSpec ReadParameter(Reader& r, const toml::table& effective, const std::string& entry) {
+ParameterSpec ReadParameter(Reader& r, const toml::table& effective) {
   ParameterSpec p;
-  const toml::node* key_node = r.Get("key");
-  p.key = r.String("key");
+  p.key = r.RequiredString("key");
+  const toml::node* key_node = r.table().get("key");
   p.kind = ReadKind(r);
-  const std::string src(r.source());
   const toml::node* target = FindKey(effective, p.key);
   const bool numeric_kind = p.kind != DistributionKind::kChoice;
   if (numeric_kind) {
     if (target == nullptr) {
       // Not in the effective scenario: let the scenario library say why (unknown key, with
       // its "did you mean"), else it is a key we cannot perturb numerically.
-      TryValue(effective, src, p.key, "0.0", entry, key_node);
-      Fail(src, key_node, entry + ".key", Quote(p.key),
-           "a numeric scenario key (see `quadsmc check FILE` for every key)");
+      TryValue(effective, r, p.key, "0.0");
+      r.FailAt(key_node, "key", "a numeric scenario key (see `quadsmc check FILE` for every key)");
     }
     if (target->is_integer() || !target->is_floating_point())
-      Fail(src, key_node, entry + ".key", Quote(p.key), "a key whose value is a float",
-           p.key + " holds " + NodeText(*target) + "; use distribution = \"choice\" or a grid");
+      r.FailAt(key_node, "key", "a key whose value is a float",
+               p.key + " holds " + r.Text(*target) + "; use distribution = \"choice\" or a grid");
   }
   std::vector<double> tries;
   switch (p.kind) {
     case DistributionKind::kUniform:
     case DistributionKind::kLogUniform: {
-      p.min = r.Number("min", "a finite number");
-      p.max = r.Number("max", "a finite number > min");
+      p.min = r.RequiredNumber("min", "a finite number", kRequired);
+      p.max = r.RequiredNumber("max", "a finite number > min", kRequired);
       if (!(p.max > p.min))
         r.FailAt(r.table().get("max"), "max", "> min (" + FormatDouble(p.min) + ")",
                  "the range is empty");
@@ -293,13 +191,13 @@ ParameterSpec ReadParameter(Reader& r, const toml::table& effective, const std::
     }
     case DistributionKind::kNormal:
     case DistributionKind::kTruncatedNormal: {
-      p.mean = r.Number("mean", "a finite number");
-      p.std_dev = r.Number("std_dev", "finite and > 0");
+      p.mean = r.RequiredNumber("mean", "a finite number", kRequired);
+      p.std_dev = r.RequiredNumber("std_dev", "finite and > 0", kRequired);
       if (!(p.std_dev > 0.0)) r.FailAt(r.table().get("std_dev"), "std_dev", "finite and > 0");
       tries = {p.mean};
       if (p.kind == DistributionKind::kTruncatedNormal) {
-        p.min = r.Number("min", "a finite number");
-        p.max = r.Number("max", "a finite number > min");
+        p.min = r.RequiredNumber("min", "a finite number", kRequired);
+        p.max = r.RequiredNumber("max", "a finite number > min", kRequired);
         if (!(p.max > p.min))
           r.FailAt(r.table().get("max"), "max", "> min (" + FormatDouble(p.min) + ")",
                    "the range is empty");
@@ -316,46 +214,35 @@ ParameterSpec ReadParameter(Reader& r, const toml::table& effective, const std::
       break;
     }
     case DistributionKind::kRelative: {
-      p.percent = r.Number("percent", "in the open interval (0, 100)");
+      p.percent = r.RequiredNumber("percent", "in the open interval (0, 100)", kRequired);
       if (!(p.percent > 0.0 && p.percent < 100.0))
         r.FailAt(r.table().get("percent"), "percent", "in the open interval (0, 100)");
       p.nominal = target->as_floating_point()->get();
       if (p.nominal == 0.0)
-        Fail(src, key_node, entry + ".key", Quote(p.key), "a key whose nominal value is not 0",
-             "a relative perturbation of 0 is 0; use uniform or normal");
+        r.FailAt(key_node, "key", "a key whose nominal value is not 0",
+                 "a relative perturbation of 0 is 0; use uniform or normal");
       const double f = p.percent / 100.0;
       tries = {p.nominal * (1.0 - f), p.nominal * (1.0 + f)};
       break;
     }
     case DistributionKind::kChoice: {
       ReadValueList(r, p.values, p.cells);
-      for (const std::string& v : p.values) TryValue(effective, src, p.key, v, entry, key_node);
+      for (const std::string& v : p.values) TryValue(effective, r, p.key, v);
       break;
     }
   }
-  for (const double v : tries) TryValue(effective, src, p.key, TomlFloatText(v), entry, key_node);
+  for (const double v : tries) TryValue(effective, r, p.key, TomlFloatText(v));
   r.Finish();
   return p;
 }
 
-GridAxis ReadGridAxis(Reader& r, const toml::table& effective, const std::string& entry) {
+GridAxis ReadGridAxis(Reader& r, const toml::table& effective) {
   GridAxis g;
-  const toml::node* key_node = r.Get("key");
-  g.key = r.String("key");
+  g.key = r.RequiredString("key");
   ReadValueList(r, g.values, g.cells);
-  for (const std::string& v : g.values)
-    TryValue(effective, std::string(r.source()), g.key, v, entry, key_node);
+  for (const std::string& v : g.values) TryValue(effective, r, g.key, v);
   r.Finish();
   return g;
-}
-
-const toml::array* TableArray(Reader& r, std::string_view k) {
-  const toml::node* n = r.Get(k);
-  if (n == nullptr) return nullptr;
-  const toml::array* a = n->as_array();
-  if (a == nullptr || (!a->empty() && !a->is_array_of_tables()))
-    r.FailAt(n, k, "an array of tables ([[" + r.Key(k) + "]])");
-  return a;
 }
 
 double DrawValue(const ParameterSpec& p, double u_closed, double u_open) {
@@ -495,30 +382,29 @@ std::vector<Assignment> DrawSample(const SweepSpec& spec, std::uint64_t index) {
 SweepSpec ParseSweepSpec(const toml::table& sweep, const toml::table& effective,
                          std::string_view source, const std::vector<std::string>& metric_names) {
   SweepSpec spec;
-  Reader r(sweep, "sweep", source);
-  const std::string src(source);
+  Reader r = SweepReader(sweep, "sweep", source);
 
   std::vector<std::string> keys;
-  auto unique_key = [&](const std::string& key, const toml::node* where, const std::string& path) {
+  auto unique_key = [&](const std::string& key, const Reader& entry) {
     if (std::find(keys.begin(), keys.end(), key) != keys.end())
-      Fail(src, where, path + ".key", Quote(key), "a key no other sweep entry draws",
-           "each scenario key may be varied by one [[sweep.vary]] or [[sweep.grid]] entry");
+      entry.FailAt(entry.table().get("key"), "key", "a key no other sweep entry draws",
+                   "each scenario key may be varied by one [[sweep.vary]] or [[sweep.grid]] entry");
     keys.push_back(key);
   };
-  if (const toml::array* a = TableArray(r, "vary")) {
+  if (const toml::array* a = r.TableArray("vary")) {
     for (std::size_t i = 0; i < a->size(); ++i) {
-      const std::string path = "sweep.vary[" + std::to_string(i) + "]";
-      Reader e(*a->get(i)->as_table(), path, source);
-      spec.parameters.push_back(ReadParameter(e, effective, path));
-      unique_key(spec.parameters.back().key, a->get(i)->as_table()->get("key"), path);
+      Reader e = SweepReader(*a->get(i)->as_table(), r.Key("vary") + "[" + std::to_string(i) + "]",
+                             source);
+      spec.parameters.push_back(ReadParameter(e, effective));
+      unique_key(spec.parameters.back().key, e);
     }
   }
-  if (const toml::array* a = TableArray(r, "grid")) {
+  if (const toml::array* a = r.TableArray("grid")) {
     for (std::size_t i = 0; i < a->size(); ++i) {
-      const std::string path = "sweep.grid[" + std::to_string(i) + "]";
-      Reader e(*a->get(i)->as_table(), path, source);
-      spec.grid.push_back(ReadGridAxis(e, effective, path));
-      unique_key(spec.grid.back().key, a->get(i)->as_table()->get("key"), path);
+      Reader e = SweepReader(*a->get(i)->as_table(), r.Key("grid") + "[" + std::to_string(i) + "]",
+                             source);
+      spec.grid.push_back(ReadGridAxis(e, effective));
+      unique_key(spec.grid.back().key, e);
     }
   }
   // The grid size, checked before it can overflow.
@@ -526,22 +412,21 @@ SweepSpec ParseSweepSpec(const toml::table& sweep, const toml::table& effective,
   for (std::size_t a = 0; a < spec.grid.size(); ++a) {
     points *= spec.grid[a].values.size();
     if (points > kMaxSamples)
-      Fail(src, sweep.get("grid"), "sweep.grid", "(" + std::to_string(points) + "+ points)",
-           "at most " + std::to_string(kMaxSamples) + " grid points (the sample limit)");
+      r.Fail(sweep.get("grid"), r.Key("grid"), "(" + std::to_string(points) + "+ points)",
+             "at most " + std::to_string(kMaxSamples) + " grid points (the sample limit)");
   }
   const std::int64_t max = static_cast<std::int64_t>(kMaxSamples);
   const toml::node* samples_node = sweep.get("samples");
   if (samples_node == nullptr && spec.grid.empty())
-    Fail(src, &sweep, "sweep.samples", "(missing)",
-         "an integer in [1, " + std::to_string(kMaxSamples) + "]",
-         "a sweep without a grid needs its number of samples");
+    r.FailAt(samples_node, "samples", "an integer in [1, " + std::to_string(kMaxSamples) + "]",
+             "a sweep without a grid needs its number of samples");
   spec.samples = static_cast<std::uint64_t>(
       r.Integer("samples", static_cast<std::int64_t>(points), 1, max,
                 " (at most " + std::to_string(kMaxSamples) + " samples per sweep)"));
   if (spec.samples % points != 0)
-    Fail(src, samples_node, "sweep.samples", std::to_string(spec.samples),
-         "a multiple of the grid size (" + std::to_string(points) + " points)",
-         "every grid point gets samples / points replicates");
+    r.Fail(samples_node, r.Key("samples"), std::to_string(spec.samples),
+           "a multiple of the grid size (" + std::to_string(points) + " points)",
+           "every grid point gets samples / points replicates");
   spec.seed =
       static_cast<std::uint64_t>(r.Integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
   spec.bootstrap = static_cast<std::uint64_t>(r.Integer("bootstrap", 1000, 0,
