@@ -101,6 +101,7 @@ CLI::App* AddStabilityCommand(CLI::App& app, StabilityCommandOptions& o) {
   std::vector<std::string> reduced_forms;
   for (const auto f : kReducedForms)
     reduced_forms.emplace_back(stability::ReducedSystemFormName(f));
+  o.reduced_form = std::string(stability::ReducedSystemFormName(o.analysis.reduced_form));
   cmd->add_option("--reduced-form", o.reduced_form,
                   "reduced system of the ASOSMC certificate: spec (b = k3 mu2) or paper-literal "
                   "(b = mu2, Eq. 12 as printed; SPEC §13 item 28)")

@@ -17,10 +17,12 @@ struct StabilityCommandOptions {
   /// The analysis settings, bound to the options (--horizon, --tolerance-x1, ...); the library's
   /// defaults unless given.
   stability::StabilityOptions analysis;
-  std::string integrator = "euler";   ///< --integrator, the reduced runs' integrator
-  std::string reduced_form = "spec";  ///< --reduced-form (SPEC §13 item 28)
-  bool no_closed_loop = false;        ///< --no-closed-loop
-  bool json = false;                  ///< the tool's --json
+  /// --integrator, the reduced runs' integrator (AddStabilityCommand sets the library's default).
+  std::string integrator;
+  /// --reduced-form (SPEC §13 item 28; AddStabilityCommand sets the library's default).
+  std::string reduced_form;
+  bool no_closed_loop = false;  ///< --no-closed-loop
+  bool json = false;            ///< the tool's --json
 };
 
 /// Adds the `stability` subcommand to the tool, its options bound to `options`. A number outside

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "quadsmc/common/enum_names.hpp"
 #include "quadsmc/common/validation.hpp"
 
 namespace quadsmc {
@@ -103,16 +104,6 @@ std::optional<ControllerConfig> ControllerPreset(std::string_view name) {
   return std::nullopt;
 }
 
-std::string_view ReachingLawName(ReachingLaw law) {
-  switch (law) {
-    case ReachingLaw::kCsmc:
-      return "csmc";
-    case ReachingLaw::kSosmc:
-      return "sosmc";
-    case ReachingLaw::kAsosmc:
-      return "asosmc";
-  }
-  return "unknown";
-}
+std::string_view ReachingLawName(ReachingLaw law) { return EnumName(law); }
 
 }  // namespace quadsmc

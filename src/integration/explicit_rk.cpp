@@ -1,17 +1,9 @@
 #include "quadsmc/integration/explicit_rk.hpp"
 
+#include "quadsmc/common/enum_names.hpp"
+
 namespace quadsmc {
 
-std::string_view IntegratorName(IntegratorKind kind) {
-  switch (kind) {
-    case IntegratorKind::kEuler:
-      return "euler";
-    case IntegratorKind::kRk4:
-      return "rk4";
-    case IntegratorKind::kOde3:
-      return "ode3";
-  }
-  return "unknown";
-}
+std::string_view IntegratorName(IntegratorKind kind) { return EnumName(kind); }
 
 }  // namespace quadsmc

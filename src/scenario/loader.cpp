@@ -4,10 +4,10 @@
 #include <set>
 
 #include "internal.hpp"
-#include "strict_reader.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/scenario/names.hpp"
 #include "quadsmc/scenario/number_domain.hpp"
+#include "strict_reader.hpp"
 
 namespace quadsmc::scenario {
 namespace {
@@ -222,7 +222,8 @@ void ReadControllers(Reader& root, Scenario& s) {
       law = c.Enum("law", ReachingLaw::kAsosmc);
     else
       c.Get("law");
-    const std::string def_preset = law ? std::string(EnumName(*law)) : std::string("asosmc");
+    // The preset named after the law (the default law's without one).
+    const std::string def_preset = std::string(EnumName(law.value_or(ReachingLaw::kAsosmc)));
     const std::string preset = c.Choice("preset", def_preset, ControllerPresetNames());
     const ControllerConfig base = *ControllerPreset(preset);
     const std::string name = c.String("name", base.name);

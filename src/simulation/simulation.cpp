@@ -10,6 +10,7 @@
 #include <sys/mman.h>
 #endif
 
+#include "quadsmc/common/enum_names.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/control/desired_attitude.hpp"
 #include "quadsmc/model/euler_rate_model.hpp"
@@ -80,23 +81,9 @@ StepSpec SimulationConfig::EffectiveStepSpec() const {
   return s;
 }
 
-std::string_view RunStatusName(RunStatus s) {
-  return s == RunStatus::kCompleted ? "completed" : "diverged";
-}
+std::string_view RunStatusName(RunStatus s) { return EnumName(s); }
 
-std::string_view DivergenceReasonName(DivergenceReason r) {
-  switch (r) {
-    case DivergenceReason::kNone:
-      return "none";
-    case DivergenceReason::kNonFiniteState:
-      return "non_finite_state";
-    case DivergenceReason::kAttitudeLimit:
-      return "attitude_limit";
-    case DivergenceReason::kPositionLimit:
-      return "position_limit";
-  }
-  return "unknown";
-}
+std::string_view DivergenceReasonName(DivergenceReason r) { return EnumName(r); }
 
 std::string RunResult::Describe() const {
   if (status == RunStatus::kCompleted) return "completed";

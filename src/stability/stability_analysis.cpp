@@ -6,6 +6,7 @@
 #include <limits>
 #include <variant>
 
+#include "quadsmc/common/enum_names.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/control/cascade_controller.hpp"
 #include "quadsmc/control/reaching_laws.hpp"
@@ -49,20 +50,6 @@ ZStep PaperZStep(const SimulationConfig& sim) {
     }
   }
   return z;
-}
-
-std::string_view Mu2FormName(Mu2Form f) {
-  switch (f) {
-    case Mu2Form::kRatio:
-      return "ratio";
-    case Mu2Form::kOverEpsilon:
-      return "over-epsilon";
-    case Mu2Form::kUnity:
-      return "unity";
-    case Mu2Form::kPaperLiteral:
-      return "paper-literal";
-  }
-  return "unknown";
 }
 
 }  // namespace
@@ -343,7 +330,7 @@ StabilityReport AnalyzeStability(const SimulationConfig& sim,
           });
       if (b_vanishes) {
         cr.statements.push_back(
-            "mu2(0) = 0 (mu2 form '" + std::string(Mu2FormName(c.mu2_form)) +
+            "mu2(0) = 0 (mu2 form '" + std::string(EnumName(c.mu2_form)) +
             "'): as |s| -> 0, b = gamma mu2 -> 0, so A has an eigenvalue 0 (not Hurwitz), Q is "
             "singular and sigma = 0: no finite-time certificate near the surface, and the "
             "robustness condition b > L fails there for any L > 0 (SPEC §8 item 3).");

@@ -149,9 +149,10 @@ SweepSummary Summarize(const TableLayout& layout, const SweepSpec& spec,
     cs.completion_rate =
         cs.samples > 0 ? static_cast<double>(cs.completed) / static_cast<double>(cs.samples) : kNan;
     std::tie(cs.rate_ci_low, cs.rate_ci_high) = WilsonInterval(cs.completed, cs.samples);
-    cs.divergences = {{"non_finite_state", by_reason[0]},
-                      {"attitude_limit", by_reason[1]},
-                      {"position_limit", by_reason[2]}};
+    cs.divergences = {
+        {std::string(scenario::EnumName(DivergenceReason::kNonFiniteState)), by_reason[0]},
+        {std::string(scenario::EnumName(DivergenceReason::kAttitudeLimit)), by_reason[1]},
+        {std::string(scenario::EnumName(DivergenceReason::kPositionLimit)), by_reason[2]}};
 
     // Per metric: the completed samples' values (index j into `completed`) and their order.
     const std::size_t m_count = completed.size();
