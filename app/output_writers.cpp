@@ -11,14 +11,13 @@
 #include <functional>
 
 #include "build_info.hpp"
+#include "quadsmc/metrics/metric_names.hpp"
 #include "quadsmc/scenario/names.hpp"
 
 namespace quadsmc::cli {
 namespace {
 
 using nlohmann::json;
-
-constexpr std::array<const char*, 4> kInputNames = {"u1", "u2", "u3", "u4"};
 
 json NumberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -130,31 +129,29 @@ json MetricsJson(const scenario::Scenario& s, const std::vector<RunRecord>& runs
       jw["complete"] = WindowComplete(run, w);
       jw["samples"] = w.samples;
       json axes = json::object();
-      for (int a = 0; a < kNumAxes; ++a) {
-        const AxisMetrics& m = w.axes[static_cast<std::size_t>(a)];
-        axes[kAxisNames[static_cast<std::size_t>(a)]] = {{"rmse", NumberOrNull(m.rmse)},
-                                                         {"iae", NumberOrNull(m.iae)},
-                                                         {"itae", NumberOrNull(m.itae)},
-                                                         {"max_abs", NumberOrNull(m.max_abs)}};
+      for (std::size_t a = 0; a < kNumAxes; ++a) {
+        json& axis = axes[kAxisNames[a]] = json::object();
+        for (const AxisMetricName& n : kAxisMetricNames)
+          axis[std::string(n.name)] = NumberOrNull(w.axes[a].*n.member);
       }
       jw["axes"] = axes;
       json inputs = json::object();
-      for (std::size_t u = 0; u < 4; ++u) {
-        const InputMetrics& m = w.inputs[u];
-        inputs[kInputNames[u]] = {{"effort", NumberOrNull(m.effort)},
-                                  {"total_variation_rate", NumberOrNull(m.total_variation_rate)},
-                                  {"hf_power_share", NumberOrNull(m.hf_power_share)}};
+      for (std::size_t u = 0; u < kInputNames.size(); ++u) {
+        json& input = inputs[std::string(kInputNames[u])] = json::object();
+        for (const InputMetricName& n : kInputMetricNames)
+          input[std::string(n.name)] = NumberOrNull(w.inputs[u].*n.member);
       }
       jw["inputs"] = inputs;
       jr["windows"].push_back(jw);
     }
     const StepMetrics& st = r.metrics.z_step;
-    jr["z_step"] = {
-        {"applicable", st.applicable},
-        {"settled", st.applicable && st.settled},
-        {"settling_time",
-         st.applicable && st.settled ? NumberOrNull(st.settling_time) : json(nullptr)},
-        {"overshoot_percent", st.applicable ? NumberOrNull(st.overshoot_percent) : json(nullptr)}};
+    json& step = jr[std::string(kStepMetricsName)] = json::object();
+    step[std::string(kStepApplicable)] = st.applicable;
+    step[std::string(kStepSettled)] = st.applicable && st.settled;
+    step[std::string(kStepSettlingTime)] =
+        st.applicable && st.settled ? NumberOrNull(st.settling_time) : json(nullptr);
+    step[std::string(kStepOvershoot)] =
+        st.applicable ? NumberOrNull(st.overshoot_percent) : json(nullptr);
     j["runs"].push_back(jr);
   }
   return j;
@@ -167,34 +164,30 @@ std::string MetricsCsv(const std::vector<RunRecord>& runs, const scenario::Scena
     const RunResult& r = run.result;
     const std::string prefix = r.controller + "," + std::string(scenario::EnumName(run.law)) + "," +
                                std::string(scenario::EnumName(r.status)) + ",";
-    auto row = [&](const std::string& window, const std::string& comp, const char* channel,
-                   const char* metric, const std::string& value) {
-      out += prefix + window + "," + comp + "," + channel + "," + metric + "," + value + "\n";
+    auto row = [&](std::string_view window, std::string_view comp, std::string_view channel,
+                   std::string_view metric, std::string_view value) {
+      out += prefix;
+      for (const std::string_view cell : {window, comp, channel, metric}) (out += cell) += ',';
+      (out += value) += '\n';
     };
     for (const WindowMetrics& w : r.metrics.windows) {
       const std::string complete = WindowComplete(run, w) ? "true" : "false";
-      for (std::size_t a = 0; a < kNumAxes; ++a) {
-        const AxisMetrics& m = w.axes[a];
-        row(w.window.name, complete, kAxisNames[a], "rmse", ShortestDouble(m.rmse));
-        row(w.window.name, complete, kAxisNames[a], "iae", ShortestDouble(m.iae));
-        row(w.window.name, complete, kAxisNames[a], "itae", ShortestDouble(m.itae));
-        row(w.window.name, complete, kAxisNames[a], "max_abs", ShortestDouble(m.max_abs));
-      }
-      for (std::size_t u = 0; u < 4; ++u) {
-        const InputMetrics& m = w.inputs[u];
-        row(w.window.name, complete, kInputNames[u], "effort", ShortestDouble(m.effort));
-        row(w.window.name, complete, kInputNames[u], "total_variation_rate",
-            ShortestDouble(m.total_variation_rate));
-        row(w.window.name, complete, kInputNames[u], "hf_power_share",
-            ShortestDouble(m.hf_power_share));
-      }
+      for (std::size_t a = 0; a < kNumAxes; ++a)
+        for (const AxisMetricName& n : kAxisMetricNames)
+          row(w.window.name, complete, kAxisNames[a], n.name, ShortestDouble(w.axes[a].*n.member));
+      for (std::size_t u = 0; u < kInputNames.size(); ++u)
+        for (const InputMetricName& n : kInputMetricNames)
+          row(w.window.name, complete, kInputNames[u], n.name,
+              ShortestDouble(w.inputs[u].*n.member));
     }
     const StepMetrics& st = r.metrics.z_step;
     if (st.applicable) {
       const std::string comp = r.completed() ? "true" : "false";
-      row("z_step", comp, "z", "settled", st.settled ? "1" : "0");
-      row("z_step", comp, "z", "settling_time", st.settled ? ShortestDouble(st.settling_time) : "");
-      row("z_step", comp, "z", "overshoot_percent", ShortestDouble(st.overshoot_percent));
+      row(kStepMetricsName, comp, kStepChannel, kStepSettled, st.settled ? "1" : "0");
+      row(kStepMetricsName, comp, kStepChannel, kStepSettlingTime,
+          st.settled ? ShortestDouble(st.settling_time) : "");
+      row(kStepMetricsName, comp, kStepChannel, kStepOvershoot,
+          ShortestDouble(st.overshoot_percent));
     }
   }
   return out;

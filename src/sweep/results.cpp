@@ -8,16 +8,14 @@
 
 #include "quadsmc/common/types.hpp"
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/metrics/metric_names.hpp"
 #include "quadsmc/scenario/names.hpp"
 
 namespace quadsmc::sweep {
 namespace {
 
-constexpr std::array<const char*, 4> kAxisMetricNames = {"rmse", "iae", "itae", "max_abs"};
-constexpr std::array<const char*, 3> kInputMetricNames = {"effort", "total_variation_rate",
-                                                          "hf_power_share"};
 constexpr std::size_t kPerWindow =
-    kNumAxes * kAxisMetricNames.size() + 4 * kInputMetricNames.size();
+    kNumAxes * kAxisMetricNames.size() + kInputNames.size() * kInputMetricNames.size();
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 template <class E>
@@ -42,16 +40,20 @@ MetricLayout MetricLayout::ForSimulation(const SimulationConfig& config) {
   MetricLayout l;
   for (const MetricWindow& w : config.EffectiveMetricWindows()) l.windows.push_back(w.name);
   l.z_step = config.EffectiveStepSpec().enabled;
+  auto name = [](std::string_view window, std::string_view channel, std::string_view metric) {
+    std::string n(window);
+    if (!channel.empty()) (n += '.') += channel;
+    return (n += '.') += metric;
+  };
   for (const std::string& w : l.windows) {
     for (const char* axis : kAxisNames)
-      for (const char* m : kAxisMetricNames) l.names.push_back(w + "." + axis + "." + m);
-    for (int i = 1; i <= 4; ++i)
-      for (const char* m : kInputMetricNames)
-        l.names.push_back(w + ".u" + std::to_string(i) + "." + m);
+      for (const AxisMetricName& m : kAxisMetricNames) l.names.push_back(name(w, axis, m.name));
+    for (const std::string_view input : kInputNames)
+      for (const InputMetricName& m : kInputMetricNames) l.names.push_back(name(w, input, m.name));
   }
   if (l.z_step) {
-    l.names.emplace_back("z_step.settling_time");
-    l.names.emplace_back("z_step.overshoot_percent");
+    l.names.push_back(name(kStepMetricsName, "", kStepSettlingTime));
+    l.names.push_back(name(kStepMetricsName, "", kStepOvershoot));
   }
   return l;
 }
@@ -66,17 +68,10 @@ void MetricLayout::Extract(const Metrics& metrics, double* out) const {
       for (std::size_t i = 0; i < kPerWindow; ++i) o[i] = kNan;
       continue;
     }
-    for (const AxisMetrics& a : found->axes) {
-      *o++ = a.rmse;
-      *o++ = a.iae;
-      *o++ = a.itae;
-      *o++ = a.max_abs;
-    }
-    for (const InputMetrics& u : found->inputs) {
-      *o++ = u.effort;
-      *o++ = u.total_variation_rate;
-      *o++ = u.hf_power_share;
-    }
+    for (const AxisMetrics& a : found->axes)
+      for (const AxisMetricName& m : kAxisMetricNames) *o++ = a.*m.member;
+    for (const InputMetrics& u : found->inputs)
+      for (const InputMetricName& m : kInputMetricNames) *o++ = u.*m.member;
   }
   if (z_step) {
     double* o = out + windows.size() * kPerWindow;

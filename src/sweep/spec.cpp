@@ -2,12 +2,14 @@
 #include "quadsmc/sweep/spec.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "quadsmc/common/types.hpp"
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/metrics/metric_names.hpp"
 #include "quadsmc/scenario/scenario.hpp"
 #include "quadsmc/sweep/random.hpp"
 #include "quadsmc/sweep/results.hpp"
@@ -21,6 +23,12 @@ using scenario::ScenarioError;
 /// A truncated normal must keep at least this much probability inside [min, max]: below it the
 /// inverse-CDF draw loses its precision (the bounds sit about 7 standard deviations out).
 constexpr double kMinTruncatedMass = 1e-12;
+
+/// The scenario-file spelling of each DistributionKind, in the order of its values.
+constexpr std::array<std::string_view, 6> kDistributionNames = {
+    "uniform", "normal", "truncated_normal", "log_uniform", "choice", "relative"};
+static_assert(kDistributionNames.size() ==
+              static_cast<std::size_t>(DistributionKind::kRelative) + 1);
 
 /// The detail of a message about a missing bound or parameter of a distribution.
 constexpr std::string_view kRequired = "required for this distribution";
@@ -144,8 +152,7 @@ void ReadValueList(Reader& r, std::vector<std::string>& texts, std::vector<std::
 
 DistributionKind ReadKind(Reader& r) {
   const toml::node* n = r.Get("distribution");
-  const std::vector<std::string> names = {"uniform",     "normal", "truncated_normal",
-                                          "log_uniform", "choice", "relative"};
+  const std::vector<std::string> names(kDistributionNames.begin(), kDistributionNames.end());
   std::string allowed;
   for (std::size_t i = 0; i < names.size(); ++i)
     allowed += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + Quote(names[i]);
@@ -278,21 +285,7 @@ double DrawValue(const ParameterSpec& p, double u_closed, double u_open) {
 }  // namespace
 
 std::string_view DistributionName(DistributionKind kind) {
-  switch (kind) {
-    case DistributionKind::kUniform:
-      return "uniform";
-    case DistributionKind::kNormal:
-      return "normal";
-    case DistributionKind::kTruncatedNormal:
-      return "truncated_normal";
-    case DistributionKind::kLogUniform:
-      return "log_uniform";
-    case DistributionKind::kChoice:
-      return "choice";
-    case DistributionKind::kRelative:
-      return "relative";
-  }
-  return "?";
+  return kDistributionNames[static_cast<std::size_t>(kind)];
 }
 
 std::uint64_t SweepSpec::GridPoints() const {
@@ -449,7 +442,9 @@ SweepSpec ParseSweepSpec(const toml::table& sweep, const toml::table& effective,
     }
   } else if (!metric_names.empty()) {
     const std::string window = metric_names.front().substr(0, metric_names.front().find('.'));
-    for (const char* axis : kAxisNames) spec.compare.push_back(window + "." + axis + ".rmse");
+    static_assert(kAxisMetricNames[0].member == &AxisMetrics::rmse);
+    const std::string rmse(kAxisMetricNames[0].name);
+    for (const char* axis : kAxisNames) spec.compare.push_back(window + "." + axis + "." + rmse);
   }
   r.Finish();
   return spec;
