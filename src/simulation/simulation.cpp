@@ -8,6 +8,7 @@
 #include <sys/mman.h>
 #endif
 
+#include "quadsmc/common/enum_names.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/simulation/closed_loop.hpp"
 #include "quadsmc/simulation/registry.hpp"
@@ -92,23 +93,9 @@ StepSpec SimulationConfig::EffectiveStepSpec() const {
   return s;
 }
 
-std::string_view RunStatusName(RunStatus s) {
-  return s == RunStatus::kCompleted ? "completed" : "diverged";
-}
+std::string_view RunStatusName(RunStatus s) { return EnumName(s); }
 
-std::string_view DivergenceReasonName(DivergenceReason r) {
-  switch (r) {
-    case DivergenceReason::kNone:
-      return "none";
-    case DivergenceReason::kNonFiniteState:
-      return "non_finite_state";
-    case DivergenceReason::kAttitudeLimit:
-      return "attitude_limit";
-    case DivergenceReason::kPositionLimit:
-      return "position_limit";
-  }
-  return "unknown";
-}
+std::string_view DivergenceReasonName(DivergenceReason r) { return EnumName(r); }
 
 std::string RunResult::Describe() const {
   if (status == RunStatus::kCompleted) return "completed";
