@@ -163,15 +163,4 @@ void CascadeController::SampledStep(double t, double control_period, const Vehic
   if (next.allFinite()) integral_ = next;
 }
 
-void CascadeController::LogTo(const ControlOutput& out, LogRow& row) {
-  const ControllerTelemetry& tel = out.telemetry;
-  for (int i = 0; i < 3; ++i) row.desired_euler[i] = tel.desired_euler[i];
-  for (int i = 0; i < kNumAxes; ++i) {
-    row.controller[kSlidingColumn + i] = tel.sliding[i];
-    row.controller[kIntegralColumn + i] = tel.integral[i];
-    row.controller[kMu1Column + i] = tel.mu1[i];
-    row.controller[kMu2Column + i] = tel.mu2[i];
-  }
-}
-
 }  // namespace quadsmc

@@ -91,7 +91,16 @@ class CascadeController {
                    const ReferenceSample& ref, ControlOutput& out);
 
   /// The desired attitude and the controller's columns (kLogColumns) of an output.
-  static void LogTo(const ControlOutput& out, LogRow& row);
+  [[gnu::always_inline]] static void LogTo(const ControlOutput& out, LogRow& row) {
+    const ControllerTelemetry& tel = out.telemetry;
+    for (int i = 0; i < 3; ++i) row.desired_euler[i] = tel.desired_euler[i];
+    for (int i = 0; i < kNumAxes; ++i) {
+      row.controller[kSlidingColumn + i] = tel.sliding[i];
+      row.controller[kIntegralColumn + i] = tel.integral[i];
+      row.controller[kMu1Column + i] = tel.mu1[i];
+      row.controller[kMu2Column + i] = tel.mu2[i];
+    }
+  }
 
   const Vec6& integral() const { return integral_; }
   const ControllerConfig& config() const { return config_; }

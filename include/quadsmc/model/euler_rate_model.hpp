@@ -24,7 +24,7 @@ namespace quadsmc {
 /// u = (u1, u2, u3, u4), omega the signed rotor-speed sum, d the disturbance (§10). Any
 /// containers indexable by [i] with elements of T. Pure, no allocation.
 template <class T, class X, class U, class D, class XDot>
-inline void EulerRateRightHandSide(const EulerRateCoefficients& k, const X& x,
+[[gnu::always_inline]] inline void EulerRateRightHandSide(const EulerRateCoefficients& k, const X& x,
                                    const EulerTrigT<T>& trig, const U& u, const T& omega,
                                    const D& d, XDot& xdot) {
   const T vx = x[6], vy = x[7], vz = x[8];
@@ -84,18 +84,20 @@ class EulerRateModel {
   Input PrepareInput(const Vec4& u) const;
 
   /// X' = f(X, u, d) of §2 with the disturbance d added per §10. Pure, no allocation.
-  void Derivative(const State& x, const Input& input, const Vec6& disturbance, State& xdot) const {
+  [[gnu::always_inline]] void Derivative(const State& x, const Input& input,
+                                         const Vec6& disturbance, State& xdot) const {
     Derivative(x, TrigOf(x), input, disturbance, xdot);
   }
   /// The same X' with the sines and cosines of x's Euler angles given: `trig` must be
   /// EulerTrigOf(x[3], x[4], x[5]); the result is then bit-identical to the overload above.
-  void Derivative(const State& x, const EulerTrig& trig, const Input& input,
-                  const Vec6& disturbance, State& xdot) const {
+  [[gnu::always_inline]] void Derivative(const State& x, const EulerTrig& trig, const Input& input,
+                                         const Vec6& disturbance, State& xdot) const {
     EulerRateRightHandSide(k_, x, trig, input.u, input.omega, disturbance, xdot);
   }
   /// The same X' at the state whose measurement is m (= Measure(x)): shares its trigonometry.
-  void Derivative(const State& x, const VehicleMeasurement& m, const Input& input,
-                  const Vec6& disturbance, State& xdot) const {
+  [[gnu::always_inline]] void Derivative(const State& x, const VehicleMeasurement& m,
+                                         const Input& input, const Vec6& disturbance,
+                                         State& xdot) const {
     Derivative(x, m.trig, input, disturbance, xdot);
   }
 
@@ -129,7 +131,7 @@ class EulerRateModel {
   }
 
   /// The rotor speeds of the held input (the plant's own columns: none).
-  static void LogTo(const State& /*x*/, const Input& input, LogRow& row) {
+  [[gnu::always_inline]] static void LogTo(const State& /*x*/, const Input& input, LogRow& row) {
     for (int i = 0; i < 4; ++i) row.rotor_speeds[i] = input.rotor_speeds[i];
   }
 

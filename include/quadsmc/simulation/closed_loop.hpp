@@ -4,9 +4,11 @@
 /// The order of every computation follows docs/model.md §14. Major step k is at t_k = k h. The
 /// controller runs at t_k when k is a multiple of Ts/h (sampled timing, zero-order hold) or at
 /// every integrator stage (continuous timing, integral states integrated with the plant's).
-/// Each stage evaluates the plant's measurement once and shares it between the controller and
-/// the plant's right-hand side; the first stage of each step is (t_k, x_k), where the major step
-/// has already measured the state and evaluated d(t_k): the stage reuses both.
+/// In continuous timing each stage measures the state once and shares the measurement between
+/// the controller and the plant's right-hand side; the first stage of each step is (t_k, x_k),
+/// where the major step has already measured the state and evaluated d(t_k): the stage reuses
+/// both. The other stages of the sampled timing need no measurement: the plant evaluates what its
+/// right-hand side needs itself.
 
 #include <cstddef>
 #include <memory>
@@ -193,7 +195,7 @@ class ClosedLoop {
         first_stage = false;
         plant_.Derivative(xs, m_, input_, d_, xdot);
       } else {
-        plant_.Derivative(xs, plant_.Measure(xs), input_, disturbance_.Evaluate(t), xdot);
+        plant_.Derivative(xs, input_, disturbance_.Evaluate(t), xdot);
       }
     };
     for (std::size_t i = 0; i < steps && !finished_; ++i) {

@@ -21,9 +21,9 @@ namespace quadsmc {
 ///    controller's u = (u1, u2, u3, u4) becomes once per control sample (PrepareInput), held
 ///    over the integration steps until the next sample.
 ///  - `Measure(x)`: what the controller and the metrics see (VehicleMeasurement, its trig
-///    consistent with its Euler angles). `Derivative(x, Measure(x), input, d, xdot)`: the
-///    right-hand side with the disturbance d(t) (docs/model.md §10); it may reuse the
-///    measurement's trigonometry.
+///    consistent with its Euler angles). `Derivative(x, input, d, xdot)`: the right-hand side
+///    with the disturbance d(t) (docs/model.md §10); `Derivative(x, Measure(x), input, d, xdot)`
+///    the same where the loop has measured x anyway (it may reuse the measurement's work).
 ///  - `Check(x, limits)`: the divergence test after each step; `LogTo(x, input, row)`: the rotor
 ///    speeds and the plant's own columns (kLogColumns, at most kMaxPlantLogColumns).
 ///  - Optionally `PostStep(x)`, run after every integration step (e.g. to renormalise a
@@ -43,6 +43,7 @@ concept PlantModel =
       { plant.StateFrom(initial) } -> std::same_as<typename P::State>;
       { plant.Measure(x) } -> std::same_as<VehicleMeasurement>;
       { plant.PrepareInput(u) } -> std::same_as<typename P::Input>;
+      plant.Derivative(x, input, d, xdot);
       plant.Derivative(x, m, input, d, xdot);
       { plant.Check(x, limits) } -> std::same_as<Divergence>;
       plant.LogTo(x, input, row);

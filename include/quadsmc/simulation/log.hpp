@@ -12,7 +12,7 @@ namespace quadsmc {
 
 /// Room in a LogRow for the columns a controller or a plant defines for itself.
 inline constexpr int kMaxControllerLogColumns = 24;
-inline constexpr int kMaxPlantLogColumns = 8;
+inline constexpr int kMaxPlantLogColumns = 0;
 
 /// Everything recorded at a major step t_k (docs/model.md §14 step 8). The inputs u are those
 /// applied from t_k on; errors are actual - reference (yaw error wrapped to [-pi, pi)). The
