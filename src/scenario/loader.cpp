@@ -7,6 +7,7 @@
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/scenario/names.hpp"
 #include "quadsmc/scenario/number_domain.hpp"
+#include "quadsmc/simulation/registry.hpp"
 #include "strict_reader.hpp"
 
 namespace quadsmc::scenario {
@@ -319,6 +320,9 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
   sim.plant = sim.nominal;
   if (root.Has("plant")) {
     Reader p = root.Sub("plant");
+    std::vector<std::string> models;
+    for (const KindInfo& k : PlantModelKinds()) models.emplace_back(k.name);
+    sim.plant_model = p.Choice("model", models.front(), models);
     if (p.Has("preset"))
       sim.plant = PresetOrFail(p, "preset", "paper", &s.plant_preset);
     else

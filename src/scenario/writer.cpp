@@ -169,8 +169,9 @@ std::string ScenarioToToml(const Scenario& s) {
   w.Table("vehicle");
   w.Key("preset", Quote(s.vehicle_preset));
   WriteVehicle(w, sim.nominal);
+  w.Table("plant");
+  w.Key("model", Quote(sim.plant_model));
   if (!SameVehicle(sim.plant, sim.nominal)) {
-    w.Table("plant");
     w.Comment("the simulated vehicle differs from what the controllers assume ([vehicle])");
     WriteVehicle(w, sim.plant);
   }

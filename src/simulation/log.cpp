@@ -43,8 +43,7 @@ void LogLayout::Flatten(const LogRow& r, double* out) const {
   put(r.rotor_speeds);
   out = std::copy_n(r.controller.begin(), controller_, out);
   put(r.disturbance);
-  const double* plant = r.plant.data();  // no plant registered today has columns of its own
-  for (int i = 0; i < plant_; ++i) *out++ = plant[i];
+  std::copy_n(r.plant.begin(), plant_, out);
 }
 
 }  // namespace quadsmc

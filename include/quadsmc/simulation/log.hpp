@@ -10,9 +10,11 @@
 
 namespace quadsmc {
 
-/// Room in a LogRow for the columns a controller or a plant defines for itself.
+/// Room in a LogRow for the columns a controller or a plant defines for itself. Never zero: an
+/// empty std::array is one byte, which would leave padding in the row, and logs are compared
+/// bit for bit as whole rows.
 inline constexpr int kMaxControllerLogColumns = 24;
-inline constexpr int kMaxPlantLogColumns = 0;
+inline constexpr int kMaxPlantLogColumns = 8;
 
 /// Everything recorded at a major step t_k (docs/model.md §14 step 8). The inputs u are those
 /// applied from t_k on; errors are actual - reference (yaw error wrapped to [-pi, pi)). The
@@ -34,6 +36,10 @@ struct LogRow {
   std::array<double, 6> disturbance{};  ///< d(t) as configured (docs/model.md §10)
   std::array<double, kMaxPlantLogColumns> plant{};  ///< the plant's own columns
 };
+
+static_assert(sizeof(LogRow) == sizeof(double) * (1 + 3 * 7 + 6 + 4 + 4 + 6 +
+                                                 kMaxControllerLogColumns + kMaxPlantLogColumns),
+              "a LogRow is doubles only, without padding");
 
 /// The columns of a run's log: the common ones, then the controller's, the disturbance's and the
 /// plant's, in the order written to CSV (docs/outputs.md).
