@@ -1,4 +1,4 @@
-# The `quadsmc` command-line tool (issue 3): run / check / list / equations / plot / stability.
+# The `quadsmc` command-line tool: run / check / list / equations / plot / stability.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 
@@ -20,7 +20,7 @@ if(QUADSMC_SANITIZE)
   string(APPEND QUADSMC_CXX_FLAGS " -fsanitize=address,undefined")
 endif()
 
-# The plotting step (issue 4): cmake/QuadsmcPlotPython.cmake finds a Python that imports
+# The plotting step: cmake/QuadsmcPlotPython.cmake finds a Python that imports
 # matplotlib and sets QUADSMC_PLOT_PYTHON / QUADSMC_PLOT_SCRIPT; compiled in as defaults.
 if(EXISTS ${PROJECT_SOURCE_DIR}/cmake/QuadsmcPlotPython.cmake)
   include(${PROJECT_SOURCE_DIR}/cmake/QuadsmcPlotPython.cmake)
@@ -45,7 +45,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability_command.cpp AND TARGET quadsmc)
   endif()
 endif()
 
-# Monte Carlo sweeps (issue 7): `quadsmc sweep` and `quadsmc merge` when src/sweep is built.
+# Monte Carlo sweeps: `quadsmc sweep` and `quadsmc merge` when src/sweep is built.
 set(QUADSMC_HAVE_SWEEP 0)
 if(TARGET quadsmc_sweep)
   list(APPEND quadsmc_cli_sources sweep_command.cpp merge_command.cpp)

@@ -34,12 +34,11 @@ void Plant(std::ostream& o, const SimulationConfig& sim) {
   const double g = k.gravity_signed;
   const bool accel = m.disturbance_mode == DisturbanceMode::kAcceleration;
   auto dist = [&](const char* axis, int i) {
-    return accel ? std::string(" + d_") + axis
-                 : " + " + D(k.disturbance_gain[i]) + " d_" + axis;
+    return accel ? std::string(" + d_") + axis : " + " + D(k.disturbance_gain[i]) + " d_" + axis;
   };
-  o << "## Plant (SPEC §2, Euler-rate model)\n\n"
+  o << "## Plant (docs/model.md §2, Euler-rate model)\n\n"
     << "State X = [x y z phi theta psi x' y' z' p q r], with p = phi', q = theta', r = psi' "
-       "integrated directly (no W(eta), SPEC §1). Plant parameters: m = "
+       "integrated directly (no W(eta), docs/model.md §1). Plant parameters: m = "
     << F(p.mass) << " kg, l = " << F(p.arm_length) << " m, I = diag(" << F(p.inertia_x) << ", "
     << F(p.inertia_y) << ", " << F(p.inertia_z) << ") kg m^2, J_r = " << F(p.rotor_inertia)
     << " kg m^2, g = " << F(p.gravity) << " m/s^2, drag r = (" << F(p.drag[0]) << ", "
@@ -60,10 +59,10 @@ void Plant(std::ostream& o, const SimulationConfig& sim) {
     << "Options in force: gravity " << sc::EnumName(m.gravity) << ", pitch gyroscopic sign "
     << sc::EnumName(m.pitch_gyro) << ", yaw input coefficient c = " << F(m.yaw_input_coefficient)
     << ", yaw drag " << sc::EnumName(m.yaw_drag) << ", disturbance as "
-    << sc::EnumName(m.disturbance_mode) << " (SPEC §13 items 1-4, 15).\n\n";
+    << sc::EnumName(m.disturbance_mode) << " (docs/model.md §13 items 1-4, 15).\n\n";
 
   const Mixer mixer(p, m.mixer);
-  o << "## Mixer (SPEC §3, Eq. 2), pattern " << sc::EnumName(m.mixer.pattern) << "\n\n"
+  o << "## Mixer (docs/model.md §3, Eq. 2), pattern " << sc::EnumName(m.mixer.pattern) << "\n\n"
     << "u = M w^2 with w_i the rotor speeds [rad/s]; u1..u3 in N, u4 in N m.\n\n```\n";
   for (int i = 0; i < 4; ++i) {
     o << "u" << i + 1 << " =";
@@ -78,7 +77,7 @@ void Plant(std::ostream& o, const SimulationConfig& sim) {
 }
 
 void Conventions(std::ostream& o) {
-  o << "## Conventions (SPEC §1, §3)\n\n"
+  o << "## Conventions (docs/model.md §1, §3)\n\n"
     << "- World frame: z up (ENU-like). Body frame: x forward, y left, z up; thrust along body "
        "+z.\n"
     << "- Attitude: Z-Y-X Euler angles (yaw psi, pitch theta, roll phi); thrust direction in the "
@@ -105,9 +104,9 @@ void Controller(std::ostream& o, const ControllerConfig& c, const VehicleParamet
   const EulerRateCoefficients k = EulerRateCoefficientsOf(n, model, c.yaw_drag);
   o << "### Controller `" << c.name << "` (law " << sc::EnumName(c.law) << ")\n\n"
     << "Sliding surfaces s_i = c_i e_i + e_i' with c = " << arr(c.surface_slope)
-    << " for (x, y, z, roll, pitch, yaw) (SPEC §5). Equivalent control with the nominal "
+    << " for (x, y, z, roll, pitch, yaw) (docs/model.md §5). Equivalent control with the nominal "
        "parameters ([vehicle]), error term -c "
-    << e_term << " (SPEC §6):\n\n```\n";
+    << e_term << " (docs/model.md §6):\n\n```\n";
   const auto& cs = c.surface_slope;
   o << "u_x = " << F(n.mass) << " [ -" << F(cs[0]) << " " << e_term << "_x + x_d''"
     << Term(k.drag_per_mass[0], "x'") << " + R_1 ]\n"
@@ -124,9 +123,8 @@ void Controller(std::ostream& o, const ControllerConfig& c, const VehicleParamet
     << "\n"
     << "u2 = " << D(k.roll_scale) << " [ -" << F(cs[3]) << " " << e_term << "_phi + phi_d''"
     << Term(-k.roll_coupling, "q r") << Term(k.roll_drag, "p") << " + R_4 ]\n"
-    << "u3 = " << D(k.pitch_scale) << " [ -" << F(cs[4]) << " " << e_term
-    << "_theta + theta_d''" << Term(-k.pitch_coupling, "p r") << Term(k.pitch_drag, "q")
-    << " + R_5 ]\n"
+    << "u3 = " << D(k.pitch_scale) << " [ -" << F(cs[4]) << " " << e_term << "_theta + theta_d''"
+    << Term(-k.pitch_coupling, "p r") << Term(k.pitch_drag, "q") << " + R_5 ]\n"
     << "u4 = " << D(k.yaw_scale) << " [ -" << F(cs[5]) << " " << e_term << "_psi + psi_d''"
     << Term(-k.yaw_coupling, "p q") << Term(k.yaw_drag, "r") << " + R_6 ]\n```\n\n";
   o << "Desired-angle derivatives: " << sc::EnumName(c.desired_derivative);
@@ -136,7 +134,7 @@ void Controller(std::ostream& o, const ControllerConfig& c, const VehicleParamet
     << (c.guards.enabled ? "on (u_z >= " + F(c.guards.min_vertical_thrust_ratio) +
                                " m g, cos phi cos theta >= " + F(c.guards.min_tilt_cosine) + ")"
                          : std::string("off"))
-    << ".\n\nReaching part R_i (SPEC §7), gains in acceleration units:\n\n```\n";
+    << ".\n\nReaching part R_i (docs/model.md §7), gains in acceleration units:\n\n```\n";
   switch (c.law) {
     case ReachingLaw::kCsmc:
       o << "R_i = -K_i sgn(s_i),  K = " << arr(c.switching_gain) << "\n";
@@ -171,11 +169,12 @@ void Controller(std::ostream& o, const ControllerConfig& c, const VehicleParamet
 void WriteEquations(const scenario::Scenario& s, std::ostream& o) {
   const SimulationConfig& sim = s.simulation;
   o << "# Equations of scenario `" << s.name << "`\n\n"
-    << "Generated by `quadsmc equations` from the effective scenario (SPEC sections cited). "
+    << "Generated by `quadsmc equations` from the effective scenario (sections of docs/model.md "
+       "cited). "
        "Numbers are the values in force; derived coefficients are rounded to 9 digits.\n\n";
   Conventions(o);
   Plant(o, sim);
-  o << "## Reference (SPEC §11): kind " << ReferenceKindName(sim.reference) << "\n\n";
+  o << "## Reference (docs/model.md §11): kind " << ReferenceKindName(sim.reference) << "\n\n";
   if (const auto* p = std::get_if<PaperTrajectory>(&sim.reference)) {
     o << "x_d = " << F(p->amplitude) << " sin(" << F(p->angular_frequency)
       << " t), y_d = " << F(p->amplitude) << " cos(" << F(p->angular_frequency)
@@ -196,7 +195,7 @@ void WriteEquations(const scenario::Scenario& s, std::ostream& o) {
       << " sin(" << F(f->angular_frequency) << " t) cos(" << F(f->angular_frequency)
       << " t), z_d = " << F(f->center.z()) << ", psi_d = " << F(f->yaw) << ".\n\n";
   }
-  o << "## Disturbance (SPEC §10)\n\n";
+  o << "## Disturbance (docs/model.md §10)\n\n";
   const DisturbanceSpec& d = sim.disturbance;
   if (d.components.empty()) o << "None.\n\n";
   for (const DisturbanceComponent& c : d.components) {
@@ -211,7 +210,7 @@ void WriteEquations(const scenario::Scenario& s, std::ostream& o) {
   }
   o << "\n## Controllers\n\n";
   for (const ControllerConfig& c : s.controllers) Controller(o, c, sim.nominal, sim.model);
-  o << "## Solver and timing (SPEC §11, §14)\n\n"
+  o << "## Solver and timing (docs/model.md §11, §14)\n\n"
     << "Integrator " << sc::EnumName(sim.integrator) << ", fixed step h = " << F(sim.step)
     << " s, duration " << F(sim.duration) << " s; controller " << sc::EnumName(sim.timing);
   if (sim.timing == ControllerTiming::kSampled)

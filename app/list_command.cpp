@@ -76,7 +76,7 @@ void PrintList(std::ostream& out, bool json_mode) {
   }
   j["vehicle presets"] = vehicles;
   json controllers = json::array();
-  if (text) *text << "\ncontroller presets ([[controllers]] preset; SPEC §9 Table 2)\n";
+  if (text) *text << "\ncontroller presets ([[controllers]] preset; docs/model.md §9 Table 2)\n";
   for (const std::string& name : ControllerPresetNames()) {
     const ControllerConfig c = *ControllerPreset(name);
     controllers.push_back({{"name", name}, {"law", std::string(sc::EnumName(c.law))}});
@@ -95,7 +95,7 @@ void PrintList(std::ostream& out, bool json_mode) {
   if (text)
     *text << "\ndisturbance presets ([disturbance] preset)\n"
           << "  paper    0.5 sin(0.5 t) on x, y, z and 0.25 cos(pi t) on roll, pitch, yaw from "
-             "onset (SPEC §10)\n"
+             "onset (docs/model.md §10)\n"
           << "  none     no preset components (only [[disturbance.components]])\n";
   AddEnum<ReachingLaw>(j, text);
   AddEnum<IntegratorKind>(j, text);

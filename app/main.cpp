@@ -1,4 +1,4 @@
-// `quadsmc`: run a scenario file, write outputs a researcher can trust (issue 3).
+// `quadsmc`: run a scenario file, write outputs a researcher can trust.
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>

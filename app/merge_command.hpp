@@ -1,6 +1,6 @@
 #pragma once
 /// @file `quadsmc merge DIR... [--out DIR]`: combine the shard folders of one sweep into the
-/// single-machine result (issue 7, docs/sweeps.md "Beyond one machine").
+/// single-machine result (docs/sweeps.md "Beyond one machine").
 
 #include <CLI/CLI.hpp>
 #include <iosfwd>

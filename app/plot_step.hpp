@@ -1,5 +1,5 @@
 #pragma once
-/// @file The plotting step (issue 4): `quadsmc run`, `quadsmc sweep`, `quadsmc merge` and
+/// @file The plotting step: `quadsmc run`, `quadsmc sweep`, `quadsmc merge` and
 /// `quadsmc plot OUTDIR` call tools/plot/quadsmc_plot.py with a Python that can import
 /// matplotlib. The script tells a run folder from a sweep folder itself.
 

@@ -84,7 +84,7 @@ const std::vector<NumberOption>& NumberOptions() {
 CLI::App* AddStabilityCommand(CLI::App& app, StabilityCommandOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "stability",
-      "Stability analysis of the scenario's controllers (SPEC §8, docs/stability.md).");
+      "Stability analysis of the scenario's controllers (docs/model.md §8, docs/stability.md).");
   cmd->add_option("FILE", o.file, "scenario file")->required();
   cmd->add_option("-s,--set", o.overrides, "override a scenario key: key.path=value");
   for (const NumberOption& n : NumberOptions()) {
@@ -104,7 +104,7 @@ CLI::App* AddStabilityCommand(CLI::App& app, StabilityCommandOptions& o) {
   o.reduced_form = std::string(stability::ReducedSystemFormName(o.analysis.reduced_form));
   cmd->add_option("--reduced-form", o.reduced_form,
                   "reduced system of the ASOSMC certificate: spec (b = k3 mu2) or paper-literal "
-                  "(b = mu2, Eq. 12 as printed; SPEC §13 item 28)")
+                  "(b = mu2, Eq. 12 as printed; docs/model.md §13 item 28)")
       ->capture_default_str()
       ->check(CLI::IsMember(reduced_forms));
   cmd->add_flag("--no-closed-loop", o.no_closed_loop,

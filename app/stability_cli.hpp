@@ -19,7 +19,7 @@ struct StabilityCommandOptions {
   stability::StabilityOptions analysis;
   /// --integrator, the reduced runs' integrator (AddStabilityCommand sets the library's default).
   std::string integrator;
-  /// --reduced-form (SPEC §13 item 28; AddStabilityCommand sets the library's default).
+  /// --reduced-form (docs/model.md §13 item 28; AddStabilityCommand sets the library's default).
   std::string reduced_form;
   bool no_closed_loop = false;  ///< --no-closed-loop
   bool json = false;            ///< the tool's --json

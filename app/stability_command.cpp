@@ -229,7 +229,7 @@ json ChannelJson(const ChannelReport& ch) {
 
 void WriteStabilityText(const stability::StabilityReport& report, std::ostream& out) {
   out << "quadsmc stability: super-twisting reduced system with frozen gains "
-         "(SPEC §8; Moreno-Osorio 2008/2012)\n";
+         "(docs/model.md §8; Moreno-Osorio 2008/2012)\n";
   for (const auto& n : report.notes) out << "  note: " << n << "\n";
   for (const auto& c : report.controllers) {
     out << "\n== controller " << c.name << " (" << ReachingLawName(c.law) << ") ==\n";
@@ -273,7 +273,7 @@ void WriteStabilityJson(const stability::StabilityReport& report, std::ostream& 
       {"reduced_form", std::string(stability::ReducedSystemFormName(o.reduced_form))},
       {"closed_loop", o.run_closed_loop}};
   const json doc = {{"analysis", "stability"},
-                    {"spec", "SPEC §8, §13 item 28"},
+                    {"spec", "docs/model.md §8, §13 item 28"},
                     {"settings", settings},
                     {"notes", report.notes},
                     {"controllers", controllers}};

@@ -1,6 +1,6 @@
 #pragma once
 /// @file `quadsmc stability FILE [--json]`: the stability analysis of a scenario's controllers
-/// (issue 5, SPEC §8; docs/stability.md).
+/// (docs/model.md §8; docs/stability.md).
 
 #include <ostream>
 #include <vector>

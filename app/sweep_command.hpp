@@ -1,6 +1,6 @@
 #pragma once
 /// @file `quadsmc sweep FILE [--threads N] [--shard i/N] [--out DIR]`: a Monte Carlo sweep of a
-/// scenario's [sweep] table (issue 7, docs/sweeps.md).
+/// scenario's [sweep] table (docs/sweeps.md).
 
 #include <CLI/CLI.hpp>
 #include <iosfwd>

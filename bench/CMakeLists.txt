@@ -1,4 +1,4 @@
-# Issue 6: the Google Benchmark suite (preset `bench`: cmake --preset bench && cmake --build
+# The Google Benchmark suite (preset `bench`: cmake --preset bench && cmake --build
 # --preset bench; run build/bench/bench/quadsmc_bench). docs/performance.md has the numbers.
 find_package(benchmark REQUIRED)
 

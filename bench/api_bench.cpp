@@ -1,4 +1,4 @@
-// Kernels through the public API only (issue 6): the plant's right-hand side, one controller
+// Kernels through the public API only: the plant's right-hand side, one controller
 // step per reaching law, the metrics of a kept log and one spectral share. This file also builds
 // against the pre-optimisation core (bench/baseline.sh), for the "before" column.
 #include <benchmark/benchmark.h>
@@ -9,8 +9,8 @@
 namespace quadsmc::bench {
 namespace {
 
-/// EulerRateModel::Derivative (SPEC §2) with its own trigonometry, at the flight's states, with
-/// the paper disturbance switched on (every term of the right-hand side is evaluated).
+/// EulerRateModel::Derivative (docs/model.md §2) with its own trigonometry, at the flight's states,
+/// with the paper disturbance switched on (every term of the right-hand side is evaluated).
 void BM_ModelRhs(benchmark::State& st) {
   const EulerRateModel model(PaperTable1Parameters(), ModelOptions{});
   const std::vector<State> xs = FlightStates();
@@ -28,8 +28,8 @@ void BM_ModelRhs(benchmark::State& st) {
 }
 BENCHMARK(BM_ModelRhs);
 
-/// CascadeController::SampledStep (SPEC §14 steps 1-6): sliding surfaces, reaching law, desired
-/// attitude with its derivatives, thrust, torques, integral update; its own trigonometry.
+/// CascadeController::SampledStep (docs/model.md §14 steps 1-6): sliding surfaces, reaching law,
+/// desired attitude with its derivatives, thrust, torques, integral update; its own trigonometry.
 void BM_ControllerStep(benchmark::State& st) {
   const ControllerConfig config = LawConfig(static_cast<int>(st.range(0)));
   st.SetLabel(config.name);
@@ -56,8 +56,8 @@ void BM_ControllerStep(benchmark::State& st) {
 }
 BENCHMARK(BM_ControllerStep)->DenseRange(0, 2);
 
-/// The metrics of a kept 60 s log (SPEC §11 windows: whole, before and after the onset): the
-/// per-sample sums and the 12 spectral shares (4 inputs x 3 windows, FFTs of 16384 and 8192).
+/// The metrics of a kept 60 s log (docs/model.md §11 windows: whole, before and after the onset):
+/// the per-sample sums and the 12 spectral shares (4 inputs x 3 windows, FFTs of 16384 and 8192).
 void BM_MetricsFromLog(benchmark::State& st) {
   const SimulationConfig cfg;
   const RunResult run = Simulate(cfg, AsosmcTable2());

@@ -1,4 +1,4 @@
-// `quadsmc run scenarios/paper.toml --no-plot` as a process (issue 6): three controllers, CSV and
+// `quadsmc run scenarios/paper.toml --no-plot` as a process: three controllers, CSV and
 // JSON written to a fresh folder. Wall time per run (manual time: spawn to wait), the child's
 // CPU time and its peak resident memory (ru_utime + ru_stime and ru_maxrss of wait4).
 #include <benchmark/benchmark.h>

@@ -1,7 +1,7 @@
-// A full 60 s paper flight per controller (SPEC §11 defaults: ODE3, h = 5 ms, sampled controller
-// at Ts = 5 ms, the paper disturbance from 30 s), metrics computed, with the 12,001-row log kept in
-// memory and without it (metrics accumulated online). One iteration = one flight, from building
-// the Simulation to the RunResult with its metrics (issue 6).
+// A full 60 s paper flight per controller (docs/model.md §11 defaults: ODE3, h = 5 ms, sampled
+// controller at Ts = 5 ms, the paper disturbance from 30 s), metrics computed, with the 12,001-row
+// log kept in memory and without it (metrics accumulated online). One iteration = one flight, from
+// building the Simulation to the RunResult with its metrics.
 #include <benchmark/benchmark.h>
 
 #include "quadsmc/simulation/simulation.hpp"
@@ -35,7 +35,7 @@ void BM_PaperFlight(benchmark::State& st) {
   st.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-// CSMC leaves the position bound at t = 48.02 s (SPEC §12): its flight is 9,603 steps.
+// CSMC leaves the position bound at t = 48.02 s (docs/model.md §12): its flight is 9,603 steps.
 BENCHMARK(BM_PaperFlight)
     ->ArgsProduct({{0, 1, 2}, {1, 0}})
     ->ArgNames({"law", "log"})

@@ -1,4 +1,4 @@
-// Sweep throughput (issue 7): paper flights per second through the whole sweep machinery (draw,
+// Sweep throughput: paper flights per second through the whole sweep machinery (draw,
 // override, validate, fly every controller without a log, journal append), on 1 and 2 threads.
 // One iteration = one sweep of kSamples samples into a fresh folder; flights = samples x 3.
 // Targets from the issue: 2 threads >= 1.8x one thread, >= 900 flights/s in total.

@@ -1,4 +1,4 @@
-# Locates the Python interpreter that draws quadsmc's figures (tools/plot, issue 4).
+# Locates the Python interpreter that draws quadsmc's figures (tools/plot).
 #
 # Sets two cache variables:
 #   QUADSMC_PLOT_PYTHON  a python3 that can import matplotlib and numpy; empty when none is

@@ -1,4 +1,4 @@
-// libFuzzer target for the scenario loader (issue 3): any byte string must give a Scenario or a
+// libFuzzer target for the scenario loader: any byte string must give a Scenario or a
 // ScenarioError, never a crash, a sanitizer report, a hang or another exception. An accepted
 // scenario must round-trip through its effective TOML. Input after a line "--" is used as one
 // `--set` assignment, so the override path is fuzzed too.

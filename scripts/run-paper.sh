@@ -10,7 +10,7 @@ cmake --preset release >/dev/null
 cmake --build --preset release --target quadsmc_cli
 # quadsmc exits 3 when a flight diverged, all outputs still written. In the paper's comparison
 # that is the expected result (CSMC with the Table 2 gains leaves the position bound at 48.02 s,
-# as SPEC §12 predicts), so the job itself succeeded: say so and exit 0. Any other failure
+# as docs/model.md §12 predicts), so the job itself succeeded: say so and exit 0. Any other failure
 # (exit 1 or 2: nothing or not everything written) is the job's failure.
 status=0
 ./build/release/app/quadsmc run scenarios/paper.toml "$@" || status=$?

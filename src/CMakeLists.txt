@@ -22,7 +22,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenario/CMakeLists.txt)
   add_subdirectory(scenario)
 endif()
 
-# Monte Carlo sweeps (issue 7): built on the scenario library.
+# Monte Carlo sweeps: built on the scenario library.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/CMakeLists.txt)
   add_subdirectory(sweep)
 endif()

@@ -10,61 +10,61 @@ namespace quadsmc {
     return kTable;                                          \
   }
 
-// SPEC §13 item 1.
+// docs/model.md §13 item 1.
 QUADSMC_ENUM_TABLE(GravitySign, {GravitySign::kZUp, "z-up", "z'' = ... - g, world z up (default)"},
                    {GravitySign::kPaperLiteral, "paper-literal",
-                    "z'' = ... + g as printed (breaks every controller, SPEC §12)"})
-// SPEC §13 item 2.
+                    "z'' = ... + g as printed (breaks every controller, docs/model.md §12)"})
+// docs/model.md §13 item 2.
 QUADSMC_ENUM_TABLE(PitchGyroSign,
                    {PitchGyroSign::kPhysical, "physical", "+(J_r/I_y) p omega (default)"},
                    {PitchGyroSign::kPaperLiteral, "paper-literal", "-(J_r/I_y) p omega"})
-// SPEC §13 item 4.
+// docs/model.md §13 item 4.
 QUADSMC_ENUM_TABLE(YawDragForm, {YawDragForm::kControlLaw, "control-law", "r6 / I_z (default)"},
                    {YawDragForm::kWithArm, "with-arm", "r6 l / I_z"})
-// SPEC §13 item 15.
+// docs/model.md §13 item 15.
 QUADSMC_ENUM_TABLE(DisturbanceMode,
                    {DisturbanceMode::kAcceleration, "acceleration",
                     "d added to the second derivatives, m/s^2 and rad/s^2 (default)"},
                    {DisturbanceMode::kGeneralizedForce, "generalized-force",
                     "d in N and N m, divided by m or I"})
-// SPEC §13 item 5.
-QUADSMC_ENUM_TABLE(MixerPattern,
-                   {MixerPattern::kSpecPlus, "spec-plus",
-                    "yaw row (a, -a, a, -a), rotors 2 and 4 spin about +z (default, SPEC §3)"},
-                   {MixerPattern::kBouabdallah, "bouabdallah",
-                    "yaw row (-a, a, -a, a), spin directions reversed"},
-                   {MixerPattern::kCustom, "custom", "model.mixer.matrix and model.mixer.spin"})
+// docs/model.md §13 item 5.
+QUADSMC_ENUM_TABLE(
+    MixerPattern,
+    {MixerPattern::kSpecPlus, "spec-plus",
+     "yaw row (a, -a, a, -a), rotors 2 and 4 spin about +z (default, docs/model.md §3)"},
+    {MixerPattern::kBouabdallah, "bouabdallah", "yaw row (-a, a, -a, a), spin directions reversed"},
+    {MixerPattern::kCustom, "custom", "model.mixer.matrix and model.mixer.spin"})
 QUADSMC_ENUM_TABLE(ReachingLaw,
                    {ReachingLaw::kAsosmc, "asosmc", "the paper's advanced SOSMC, Eq. 11"},
                    {ReachingLaw::kSosmc, "sosmc", "standard super-twisting SMC"},
                    {ReachingLaw::kCsmc, "csmc", "conventional SMC, R = -K11 sgn(s)"})
-// SPEC §13 item 6.
+// docs/model.md §13 item 6.
 QUADSMC_ENUM_TABLE(EquivalentErrorTerm,
                    {EquivalentErrorTerm::kRateError, "rate-error", "-c e' (default)"},
                    {EquivalentErrorTerm::kPaperLiteral, "paper-literal", "-c e as printed"})
-// SPEC §13 item 13.
+// docs/model.md §13 item 13.
 QUADSMC_ENUM_TABLE(DesiredAngleDerivative,
                    {DesiredAngleDerivative::kBackwardDifference, "backward-difference",
                     "Simulink Derivative block, initial output 0 (default)"},
                    {DesiredAngleDerivative::kCommandFilter, "command-filter",
                     "critically damped 2nd-order filter, filter_natural_frequency"},
                    {DesiredAngleDerivative::kZero, "zero", "treated as disturbance"})
-// SPEC §13 item 14.
+// docs/model.md §13 item 14.
 QUADSMC_ENUM_TABLE(ThrustAngles,
                    {ThrustAngles::kActual, "actual", "u1 = u_z / (c phi c theta), measured angles"},
                    {ThrustAngles::kDesired, "desired", "u1 with phi_d, theta_d"},
                    {ThrustAngles::kNorm, "norm", "u1 = |(u_x, u_y, u_z)|"})
-// SPEC §13 item 24.
+// docs/model.md §13 item 24.
 QUADSMC_ENUM_TABLE(AngleLimitMode,
                    {AngleLimitMode::kArctanRange, "arctan-range",
                     "desired roll/pitch in the arctan range (-90, 90) deg (default)"},
                    {AngleLimitMode::kSaturate, "saturate",
                     "desired roll/pitch saturated at max_desired_tilt"})
-// SPEC §13 item 9.
+// docs/model.md §13 item 9.
 QUADSMC_ENUM_TABLE(Mu1Form,
                    {Mu1Form::kInverted, "inverted", "[eps + (1 - eps) e^{-|s|}]^-1 (default)"},
                    {Mu1Form::kNonInverted, "non-inverted", "eps + (1 - eps) e^{-|s|}"})
-// SPEC §13 item 10.
+// docs/model.md §13 item 10.
 QUADSMC_ENUM_TABLE(Mu2Form,
                    {Mu2Form::kRatio, "ratio",
                     "(1 - e^{-|s|}) / [eps + (1 - eps) e^{-|s|}] (default)"},
@@ -72,12 +72,12 @@ QUADSMC_ENUM_TABLE(Mu2Form,
                    {Mu2Form::kUnity, "unity", "1 (plain super-twisting integral gain)"},
                    {Mu2Form::kPaperLiteral, "paper-literal",
                     "[eps + (eps - 1) e^{-|s|}]^-1, singular at eps = 0.5 (unsafe)"})
-// SPEC §13 item 21.
+// docs/model.md §13 item 21.
 QUADSMC_ENUM_TABLE(IntegratorKind,
                    {IntegratorKind::kOde3, "ode3", "Bogacki-Shampine 3, fixed step (default)"},
                    {IntegratorKind::kRk4, "rk4", "classical Runge-Kutta 4"},
                    {IntegratorKind::kEuler, "euler", "explicit Euler"})
-// SPEC §13 item 22.
+// docs/model.md §13 item 22.
 QUADSMC_ENUM_TABLE(ControllerTiming,
                    {ControllerTiming::kSampled, "sampled",
                     "zero-order hold at control_period, forward-Euler integrals (default)"},

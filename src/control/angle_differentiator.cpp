@@ -15,7 +15,7 @@ FilterState AdvanceFilter(double y, double ydot, double u, double wn, double dt)
 }  // namespace
 
 DerivativeEstimate AngleDifferentiator::Estimate(double u, double t) const {
-  if (!primed_) return {};  // Simulink Derivative block: initial output 0 (SPEC §6 item 8)
+  if (!primed_) return {};  // Simulink Derivative block: initial output 0 (docs/model.md §6 item 8)
   switch (method_) {
     case DesiredAngleDerivative::kZero:
       return {};

@@ -126,9 +126,8 @@ void CascadeController::EvaluateLaw(double t, const VehicleMeasurement& m,
   if (c.thrust_angles == ThrustAngles::kNorm) {
     u1 = uv.norm();
   } else {
-    double cc = c.thrust_angles == ThrustAngles::kDesired
-                    ? math::Cos(roll_d) * math::Cos(pitch_d)
-                    : m.trig.cos_phi * m.trig.cos_theta;
+    double cc = c.thrust_angles == ThrustAngles::kDesired ? math::Cos(roll_d) * math::Cos(pitch_d)
+                                                          : m.trig.cos_phi * m.trig.cos_theta;
     if (c.guards.enabled) cc = math::Max(cc, c.guards.min_tilt_cosine);
     u1 = uv[2] / cc;
   }
@@ -136,13 +135,13 @@ void CascadeController::EvaluateLaw(double t, const VehicleMeasurement& m,
   // 5. Attitude channels -> u2, u3, u4 (§6 rows roll, pitch, yaw).
   const double p = m.euler_rates[0], q = m.euler_rates[1], r = m.euler_rates[2];
   const double u2 =
-      k_.roll_scale * channel(kRoll, m.euler[0] - roll_d, p - tel.roll_derivative.first,
-                              tel.roll_derivative.second - k_.roll_coupling * q * r +
-                                  k_.roll_drag * p);
+      k_.roll_scale *
+      channel(kRoll, m.euler[0] - roll_d, p - tel.roll_derivative.first,
+              tel.roll_derivative.second - k_.roll_coupling * q * r + k_.roll_drag * p);
   const double u3 =
-      k_.pitch_scale * channel(kPitch, m.euler[1] - pitch_d, q - tel.pitch_derivative.first,
-                               tel.pitch_derivative.second - k_.pitch_coupling * p * r +
-                                   k_.pitch_drag * q);
+      k_.pitch_scale *
+      channel(kPitch, m.euler[1] - pitch_d, q - tel.pitch_derivative.first,
+              tel.pitch_derivative.second - k_.pitch_coupling * p * r + k_.pitch_drag * q);
   const double u4 =
       k_.yaw_scale * channel(kYaw, WrapAngle(m.euler[2] - psi_d), r - ref.yaw_rate,
                              ref.yaw_acceleration - k_.yaw_coupling * p * q + k_.yaw_drag * r);

@@ -56,7 +56,7 @@ ControllerConfig CsmcTable2() {
   ControllerConfig c;
   c.name = "csmc";
   c.law = ReachingLaw::kCsmc;
-  c.switching_gain = {0.05, 0.05, 0.10, 0.001, 0.001, 0.050};  // K11, SPEC §9 Table 2
+  c.switching_gain = {0.05, 0.05, 0.10, 0.001, 0.001, 0.050};  // K11, docs/model.md §9 Table 2
   return c;
 }
 
@@ -76,9 +76,9 @@ ControllerConfig AsosmcTable2(AsosmcGainMapping mapping) {
   const AxisArray k31 = {0.05, 0.05, 1, 0.001, 0.001, 0.001};
   const AxisArray k32 = {0.05, 0.05, 15, 0.4, 0.4, 0.01};
   const AxisArray k33 = {0.05, 0.05, 12, 12, 12, 12};
-  c.alpha = k31;  // SPEC §9: alpha = K31 (high confidence)
+  c.alpha = k31;  // docs/model.md §9: alpha = K31 (high confidence)
   if (mapping == AsosmcGainMapping::kBetaK33) {
-    c.beta = k33;  // recommended mapping, SPEC §13 item 11
+    c.beta = k33;  // recommended mapping, docs/model.md §13 item 11
     c.gamma = k32;
   } else {
     c.beta = k32;

@@ -9,7 +9,7 @@ namespace quadsmc {
 Vec6 DisturbanceSpec::Evaluate(double t) const {
   Vec6 d = Vec6::Zero();
   for (const DisturbanceComponent& c : components) {
-    if (t < c.start_time || t >= c.end_time) continue;  // gate H(t - t0) (SPEC §10)
+    if (t < c.start_time || t >= c.end_time) continue;  // gate H(t - t0) (docs/model.md §10)
     double v = c.amplitude;
     if (c.shape == DisturbanceShape::kSinusoid) {
       const double tau = c.time_shifted ? t - c.start_time : t;
@@ -47,7 +47,7 @@ void DisturbanceSpec::Validate() const {
 }
 
 DisturbanceSpec PaperDisturbance(bool time_shifted, double onset) {
-  // SPEC §10: d_x = d_y = d_z = 0.5 sin(0.5 t); d_phi = d_theta = d_psi = 0.25 cos(pi t).
+  // docs/model.md §10: d_x = d_y = d_z = 0.5 sin(0.5 t); d_phi = d_theta = d_psi = 0.25 cos(pi t).
   DisturbanceSpec spec;
   for (Axis a : {kX, kY, kZ})
     spec.components.push_back({a, DisturbanceShape::kSinusoid, 0.5, 0.5, 0.0, onset,

@@ -1,4 +1,4 @@
-// DisturbanceEvaluator (issue 6): DisturbanceSpec::Evaluate with shared sinusoids and the active
+// DisturbanceEvaluator: DisturbanceSpec::Evaluate with shared sinusoids and the active
 // terms precomputed per time segment.
 #include <algorithm>
 #include <array>
@@ -17,7 +17,7 @@ bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 DisturbanceEvaluator::DisturbanceEvaluator(const DisturbanceSpec& spec)
     : spec_(spec), zero_(Vec6::Zero() * spec.scale) {
   // Every start and end time is a breakpoint; on [b_i, b_{i+1}) a component is active exactly
-  // when start <= b_i and end > b_i (SPEC §10 gate start <= t < end).
+  // when start <= b_i and end > b_i (docs/model.md §10 gate start <= t < end).
   std::vector<double> breakpoints;
   for (const DisturbanceComponent& c : spec.components) {
     breakpoints.push_back(c.start_time);
@@ -34,7 +34,8 @@ DisturbanceEvaluator::DisturbanceEvaluator(const DisturbanceSpec& spec)
       if (!(c.start_time <= from && c.end_time > from)) continue;
       Term term{static_cast<int>(c.axis), -1, c.amplitude};
       if (c.shape == DisturbanceShape::kSinusoid) {
-        // The argument is frequency * tau + phase with tau = t or t - start_time (SPEC §10).
+        // The argument is frequency * tau + phase with tau = t or t - start_time (docs/model.md
+        // §10).
         const Wave w{c.frequency, c.phase, c.time_shifted ? c.start_time : 0.0, c.time_shifted};
         std::size_t i = seg.first_wave;
         while (i < waves_.size() &&

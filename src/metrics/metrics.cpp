@@ -61,8 +61,8 @@ void MetricsAccumulator::Add(const LogRow& row) {
   const double t = row.t;
   const std::size_t index = inputs_.size();
   inputs_.push_back(row.u);  // capacity reserved: no allocation within expected_samples
-  // Each sample's terms once, as SSE2 packets (the same elementwise products as summed per
-  // window before issue 6; abs, + and Eigen's max are the scalar operations lane by lane).
+  // Each sample's terms once, as SSE2 packets (the same elementwise products as summing them
+  // per window; abs, + and Eigen's max are the scalar operations lane by lane).
   using Array6 = Eigen::Array<double, 6, 1>;
   const Eigen::Map<const Array6> e(row.error.data());
   const Eigen::Map<const Eigen::Array4d> u(row.u.data());

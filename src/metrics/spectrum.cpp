@@ -1,6 +1,5 @@
-// The spectral share by FFTW's real-input FFT (a library made for the job, replacing the
-// hand-written radix-2 FFT of issue 6: same definition, ~2.5x faster, rounding within ~1e-15 of
-// a direct DFT; tests/perf/spectral_share_test.cpp).
+// The spectral share by FFTW's real-input FFT (a library made for the job: rounding within
+// ~1e-15 of a direct DFT, tests/perf/spectral_share_test.cpp; docs/performance.md).
 #include "spectrum.hpp"
 
 #include <fftw3.h>

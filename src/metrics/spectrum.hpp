@@ -1,6 +1,7 @@
 #pragma once
-/// @file The spectral share of the metrics (SPEC §15 "chattering"): FFTW's real-input FFT of the
-/// zero-padded window. Internal to src/metrics; the public entry is HighFrequencyPowerShare.
+/// @file The spectral share of the metrics (the chattering metrics of docs/outputs.md): FFTW's
+/// real-input FFT of the zero-padded window. Internal to src/metrics; the public entry is
+/// HighFrequencyPowerShare.
 
 #include <cstddef>
 

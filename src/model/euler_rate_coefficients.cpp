@@ -24,8 +24,8 @@ EulerRateCoefficients EulerRateCoefficientsOf(const VehicleParameters& p, const 
   if (o.disturbance_mode == DisturbanceMode::kAcceleration) {
     k.disturbance_gain.setOnes();
   } else {  // generalized forces, divided by m or I (§10)
-    k.disturbance_gain << k.inv_mass, k.inv_mass, k.inv_mass, 1.0 / p.inertia_x,
-        1.0 / p.inertia_y, 1.0 / p.inertia_z;
+    k.disturbance_gain << k.inv_mass, k.inv_mass, k.inv_mass, 1.0 / p.inertia_x, 1.0 / p.inertia_y,
+        1.0 / p.inertia_z;
   }
   k.drag_per_mass = Vec3(p.drag[0], p.drag[1], p.drag[2]) / p.mass;
   k.roll_scale = p.inertia_x / p.arm_length;

@@ -10,7 +10,7 @@ Mixer::Mixer(const VehicleParameters& params, const MixerOptions& options)
   const double b = params.thrust_coefficient, a = params.torque_coefficient;
   switch (options.pattern) {
     case MixerPattern::kSpecPlus:
-      // SPEC §3: rotor 1 on +y, 2 on +x, 3 on -y, 4 on -x; rotors 2, 4 spin about +z.
+      // docs/model.md §3: rotor 1 on +y, 2 on +x, 3 on -y, 4 on -x; rotors 2, 4 spin about +z.
       matrix_ << b, b, b, b,  //
           b, 0, -b, 0,        //
           0, -b, 0, b,        //
@@ -18,7 +18,7 @@ Mixer::Mixer(const VehicleParameters& params, const MixerOptions& options)
       spin_ << -1, 1, -1, 1;
       break;
     case MixerPattern::kBouabdallah:
-      // Reversed spin directions: the yaw row and the sign of omega flip (SPEC §3).
+      // Reversed spin directions: the yaw row and the sign of omega flip (docs/model.md §3).
       matrix_ << b, b, b, b,  //
           b, 0, -b, 0,        //
           0, -b, 0, b,        //

@@ -24,7 +24,8 @@ void VehicleParameters::Validate(std::string_view prefix) const {
 VehicleParameters PaperTable1Parameters() { return VehicleParameters{}; }
 
 VehicleParameters SimulinkMamboParameters() {
-  // SPEC §9: MathWorks vehicleVars.m / startVars.m values (no aerodynamic drag in that model).
+  // docs/model.md §9: MathWorks vehicleVars.m / startVars.m values (no aerodynamic drag in that
+  // model).
   VehicleParameters p;
   p.gravity = 9.81;
   p.arm_length = 0.0624;

@@ -200,7 +200,7 @@ ControllerConfig ReadController(Reader& c, const std::string& name, const std::s
 void ReadControllers(Reader& root, Scenario& s) {
   const toml::array* a = root.TableArray("controllers");
   const std::string_view src = s.source;
-  if (a == nullptr) {  // the paper's comparison (SPEC §9 Table 2)
+  if (a == nullptr) {  // the paper's comparison (docs/model.md §9 Table 2)
     for (const char* p : {"csmc", "sosmc", "asosmc"}) {
       ControllerConfig k = *ControllerPreset(p);
       k.yaw_drag = s.simulation.model.yaw_drag;
@@ -349,7 +349,7 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
     r.Fields(sim, Field{"integrator", &C::integrator}, Field{"step", &C::step, kPositive},
              Field{"duration", &C::duration, kPositive}, Field{"timing", &C::timing},
              Field{"control_period", &C::control_period, kPositive});
-    // SPEC §11: a fixed step that divides the duration and the control period.
+    // docs/model.md §11: a fixed step that divides the duration and the control period.
     const double n = sim.duration / sim.step;
     if (!(std::abs(n - std::round(n)) <= 1e-9 * std::max(1.0, n)))
       r.Fail(r.table().get("step"), "simulation.step", FormatDouble(sim.step),

@@ -1,4 +1,4 @@
-// Scenario -> effective TOML text (every default filled in) and the SPEC §13 option list.
+// Scenario -> effective TOML text (every default filled in) and the docs/model.md §13 option list.
 #include <sstream>
 
 #include "internal.hpp"

@@ -11,12 +11,11 @@ LogLayout::LogLayout(std::span<const std::string_view> controller_columns,
       plant_(static_cast<int>(plant_columns.size())) {
   if (controller_ > kMaxControllerLogColumns || plant_ > kMaxPlantLogColumns)
     throw std::invalid_argument("LogLayout: more columns than a LogRow holds");
-  names_ = {"t",         "x",       "y",      "z",       "phi",     "theta",  "psi",
-            "vx",        "vy",      "vz",     "p",       "q",       "r",      "x_ref",
-            "y_ref",     "z_ref",   "vx_ref", "vy_ref",  "vz_ref",  "phi_des", "theta_des",
-            "psi_des",   "e_x",     "e_y",    "e_z",     "e_phi",   "e_theta", "e_psi",
-            "u1",        "u2",      "u3",     "u4",      "w1",      "w2",     "w3",
-            "w4"};
+  names_ = {"t",      "x",      "y",       "z",       "phi",       "theta",   "psi",   "vx",
+            "vy",     "vz",     "p",       "q",       "r",         "x_ref",   "y_ref", "z_ref",
+            "vx_ref", "vy_ref", "vz_ref",  "phi_des", "theta_des", "psi_des", "e_x",   "e_y",
+            "e_z",    "e_phi",  "e_theta", "e_psi",   "u1",        "u2",      "u3",    "u4",
+            "w1",     "w2",     "w3",      "w4"};
   for (std::string_view c : controller_columns) names_.emplace_back(c);
   for (const char* axis : {"d_x", "d_y", "d_z", "d_phi", "d_theta", "d_psi"})
     names_.emplace_back(axis);

@@ -173,8 +173,8 @@ struct LoopImpl final : Simulation::Impl {
   mutable typename P::State state_copy;
 
   LoopImpl(SimulationConfig s, const typename C::Config& c, std::string name)
-      : loop(s, MakePlant(std::type_identity<P>{}, s), MakeController(std::type_identity<C>{}, s, c),
-             std::move(name)) {}
+      : loop(s, MakePlant(std::type_identity<P>{}, s),
+             MakeController(std::type_identity<C>{}, s, c), std::move(name)) {}
 
   void Reset(const InitialCondition& initial) override { loop.Reset(initial); }
   void Prepare() override { loop.Reset(); }

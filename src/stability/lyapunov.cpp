@@ -36,18 +36,18 @@ double RelativeNorm(const Mat2& diff, const Mat2& ref) {
 
 Mat2 ReducedSystemMatrix(const FrozenGains& g) {
   Mat2 a;
-  a << -0.5 * g.a, 0.5, -g.b, 0.0;  // SPEC §8 Eq. 15
+  a << -0.5 * g.a, 0.5, -g.b, 0.0;  // docs/model.md §8 Eq. 15
   return a;
 }
 
 Mat2 ClosedFormP(const FrozenGains& g) {
-  Mat2 p;  // SPEC §8 Eq. 16 with P11 = 2b + a^2/2 (the Moreno-Osorio matrix)
+  Mat2 p;  // docs/model.md §8 Eq. 16 with P11 = 2b + a^2/2 (the Moreno-Osorio matrix)
   p << 2.0 * g.b + 0.5 * g.a * g.a, -0.5 * g.a, -0.5 * g.a, 1.0;
   return p;
 }
 
 Mat2 ClosedFormQ(const FrozenGains& g) {
-  Mat2 q;  // SPEC §8 Eq. 17-19
+  Mat2 q;  // docs/model.md §8 Eq. 17-19
   q << 2.0 * g.b + g.a * g.a, -g.a, -g.a, 1.0;
   return 0.5 * g.a * q;
 }
@@ -140,7 +140,7 @@ std::string CertificateFailureText(CertificateFailure f) {
       return "the frozen gains are not finite";
     case CertificateFailure::kIntegralGainNotPositive:
       return "integral gain b <= 0: A is not Hurwitz (eigenvalue 0 at b = 0), Q is singular, "
-             "sigma = 0 (SPEC §8 item 3)";
+             "sigma = 0 (docs/model.md §8 item 3)";
     case CertificateFailure::kSquareRootGainNotPositive:
       return "square-root gain a <= 0: A is not Hurwitz and Q is not positive definite";
     case CertificateFailure::kNotHurwitz:
@@ -189,7 +189,7 @@ FrozenGainAnalysis AnalyzeFrozenGains(const FrozenGains& g, const Vec2& x0) {
   r.v0 = LyapunovValue(r.p, x0);
 
   // Status in the order of the reasons' strength: the gains' signs decide analytically (A is
-  // Hurwitz iff a > 0 and b > 0, SPEC §8), the numerical tests confirm.
+  // Hurwitz iff a > 0 and b > 0, docs/model.md §8), the numerical tests confirm.
   if (!(g.b > 0.0)) {
     r.failure = CertificateFailure::kIntegralGainNotPositive;
   } else if (!(g.a > 0.0)) {
@@ -203,7 +203,7 @@ FrozenGainAnalysis AnalyzeFrozenGains(const FrozenGains& g, const Vec2& x0) {
   }
   if (r.failure != CertificateFailure::kNone) return r;
 
-  r.sigma = std::sqrt(r.lambda_min_p) * r.lambda_min_q / r.lambda_max_p;  // SPEC §8 Eq. 20
+  r.sigma = std::sqrt(r.lambda_min_p) * r.lambda_min_q / r.lambda_max_p;  // docs/model.md §8 Eq. 20
   if (!std::isfinite(r.sigma) || !(r.sigma > 0.0)) {
     r.sigma = 0.0;
     r.failure = CertificateFailure::kSigmaNotPositive;

@@ -123,7 +123,7 @@ ConvergenceMeasurement SimulateFrozenSuperTwisting(
   const StepAndBands sb = ChooseStepAndBands(options, g.a, g.b, span);
   auto f = [&](double t, const Vec2& x, Vec2& xdot) {
     const double sg = Sgn(x(0));
-    xdot(0) = -g.a * std::sqrt(std::abs(x(0))) * sg + x(1);  // SPEC §8 Eq. 12
+    xdot(0) = -g.a * std::sqrt(std::abs(x(0))) * sg + x(1);  // docs/model.md §8 Eq. 12
     xdot(1) = -g.b * sg + Rho(perturbation, t);
   };
   ConvergenceMeasurement m = Run(f, x0, options, span, sb);
@@ -145,7 +145,7 @@ ConvergenceMeasurement SimulateAsosmcReachingLaw(const AsosmcChannel& c, const V
   const StepAndBands sb =
       ChooseStepAndBands(options, c.alpha + c.beta * mu1_max, c.gamma * mu2_max, span);
   auto f = [&](double t, const Vec2& x, Vec2& xdot) {
-    const ReachingTerm r = AsosmcReaching(x(0), x(1), c);  // SPEC §7 Eq. 11
+    const ReachingTerm r = AsosmcReaching(x(0), x(1), c);  // docs/model.md §7 Eq. 11
     xdot(0) = r.r;
     xdot(1) = r.integral_rate + Rho(perturbation, t);
   };

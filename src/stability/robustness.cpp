@@ -14,7 +14,7 @@ std::string Num(double v) {
   return buf;
 }
 
-// SPEC §13 item 15: generalized forces are divided by the nominal mass or inertia.
+// docs/model.md §13 item 15: generalized forces are divided by the nominal mass or inertia.
 double Divisor(Axis axis, DisturbanceMode mode, const VehicleParameters& nominal) {
   if (mode == DisturbanceMode::kAcceleration) return 1.0;
   switch (axis) {

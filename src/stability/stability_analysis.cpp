@@ -86,10 +86,10 @@ ChannelGains FrozenChannelGains(const ControllerConfig& c, Axis axis, FreezePoin
   if (!IsSuperTwisting(c.law)) return g;
   g.applicable = true;
   if (c.law == ReachingLaw::kSosmc) {
-    g.gains = {c.alpha[axis], c.gamma[axis]};  // SPEC §7: a = K21, b = K22
+    g.gains = {c.alpha[axis], c.gamma[axis]};  // docs/model.md §7: a = K21, b = K22
     return g;
   }
-  // SPEC §8 Eq. 15: a = k1 + k2 mu1, b = k3 mu2 with (k1, k2, k3) = (alpha, beta, gamma).
+  // docs/model.md §8 Eq. 15: a = k1 + k2 mu1, b = k3 mu2 with (k1, k2, k3) = (alpha, beta, gamma).
   double kernel = 1.0;
   switch (point) {
     case FreezePoint::kZero:
@@ -105,7 +105,7 @@ ChannelGains FrozenChannelGains(const ControllerConfig& c, Axis axis, FreezePoin
   const double eps = c.epsilon[axis];
   g.mu1 = Mu1FromKernel(kernel, eps, c.mu1_form);
   g.mu2 = Mu2FromKernel(kernel, eps, c.mu2_form);
-  // SPEC §13 item 28: the printed Eq. 12 drops k3 from x2' (an option, not the default).
+  // docs/model.md §13 item 28: the printed Eq. 12 drops k3 from x2' (an option, not the default).
   const double k3 = form == ReducedSystemForm::kPaperLiteral ? 1.0 : c.gamma[axis];
   g.gains = {c.alpha[axis] + c.beta[axis] * g.mu1, k3 * g.mu2};
   return g;
@@ -116,7 +116,8 @@ std::array<double, kNumAxes> InitialSlidingValues(const SimulationConfig& sim,
   CascadeController ctrl(controller, sim.nominal, sim.model.yaw_input_coefficient);
   ctrl.Reset();
   ControlOutput out;
-  ctrl.Evaluate(0.0, VehicleMeasurement::Of(sim.initial), SampleReference(sim.reference, 0.0), Vec6::Zero(), out);
+  ctrl.Evaluate(0.0, VehicleMeasurement::Of(sim.initial), SampleReference(sim.reference, 0.0),
+                Vec6::Zero(), out);
   std::array<double, kNumAxes> s{};
   for (int i = 0; i < kNumAxes; ++i) s[i] = out.telemetry.sliding(i);
   return s;
@@ -230,9 +231,10 @@ StabilityReport AnalyzeStability(const SimulationConfig& sim,
   report.options = options;
   report.notes = {
       "T(x0) = 2 V^{1/2}(x0)/sigma is the Moreno-Osorio bound of the reduced system with the "
-      "gains frozen at the stated point: a nominal, conservative estimate (SPEC §8 item 7).",
+      "gains frozen at the stated point: a nominal, conservative estimate (docs/model.md §8 item "
+      "7).",
       "For ASOSMC, mu1 and mu2 vary with s, so A, P and Q are not constant and a frozen-gain "
-      "certificate is not a proof for the closed loop (SPEC §8 item 2).",
+      "certificate is not a proof for the closed loop (docs/model.md §8 item 2).",
       "The analysis is continuous-time and assumes the equivalent control of Eq. 8 cancels the "
       "model exactly (s' = R + d); the closed-loop run uses the scenario's controller timing "
       "(sampled or continuous), plant and desired-angle derivative estimates, which the analysis "
@@ -256,10 +258,10 @@ StabilityReport AnalyzeStability(const SimulationConfig& sim,
     cr.law = c.law;
     cr.applicable = IsSuperTwisting(c.law);
     if (!cr.applicable) {
-      cr.not_applicable_reason =
-          "not applicable: " + std::string(ReachingLawName(c.law)) +
-          " is a first-order law (R = -K sgn s), not a super-twisting algorithm; SPEC §8's "
-          "Lyapunov analysis does not apply";
+      cr.not_applicable_reason = "not applicable: " + std::string(ReachingLawName(c.law)) +
+                                 " is a first-order law (R = -K sgn s), not a super-twisting "
+                                 "algorithm; docs/model.md §8's "
+                                 "Lyapunov analysis does not apply";
       report.controllers.push_back(std::move(cr));
       continue;
     }
@@ -281,7 +283,7 @@ StabilityReport AnalyzeStability(const SimulationConfig& sim,
       ch.axis = axis;
       ch.s0 = s0[i];
       ch.disturbance = bounds[i];
-      const Vec2 x0(s0[i], 0.0);  // SPEC §11: integral states start at 0
+      const Vec2 x0(s0[i], 0.0);  // docs/model.md §11: integral states start at 0
       for (FreezePoint p : {FreezePoint::kInitial, FreezePoint::kZero, FreezePoint::kInfinity}) {
         // SOSMC's gains do not depend on s: the limits repeat the s0 point, so reuse its runs.
         const ChannelGains g = FrozenChannelGains(c, axis, p, s0[i], options.reduced_form);
@@ -299,7 +301,8 @@ StabilityReport AnalyzeStability(const SimulationConfig& sim,
         ch.points.push_back(AnalyzeFrozenPoint(c, axis, p, s0[i], x0, bounds[i], options));
       }
       if (axis == kZ && zstep.present) {
-        // SPEC §8 item 7: z after the step, from rest at the pre-step reference, e = -H, e' = 0.
+        // docs/model.md §8 item 7: z after the step, from rest at the pre-step reference, e = -H,
+        // e' = 0.
         const double s_step = -c.surface_slope[kZ] * zstep.height;
         ch.points.push_back(AnalyzeFrozenPoint(c, axis, FreezePoint::kStep, s_step,
                                                Vec2(s_step, 0.0), bounds[i], options));
@@ -308,7 +311,7 @@ StabilityReport AnalyzeStability(const SimulationConfig& sim,
       cr.channels.push_back(std::move(ch));
     }
 
-    // Plain statements where the analysis does not apply (SPEC §8 items 1-3).
+    // Plain statements where the analysis does not apply (docs/model.md §8 items 1-3).
     for (const auto& ch : cr.channels) {
       const auto& dist = ch.disturbance;
       const auto& first = ch.points.front();
@@ -333,17 +336,19 @@ StabilityReport AnalyzeStability(const SimulationConfig& sim,
             "mu2(0) = 0 (mu2 form '" + std::string(EnumName(c.mu2_form)) +
             "'): as |s| -> 0, b = gamma mu2 -> 0, so A has an eigenvalue 0 (not Hurwitz), Q is "
             "singular and sigma = 0: no finite-time certificate near the surface, and the "
-            "robustness condition b > L fails there for any L > 0 (SPEC §8 item 3).");
+            "robustness condition b > L fails there for any L > 0 (docs/model.md §8 item 3).");
       }
       if (options.reduced_form == ReducedSystemForm::kPaperLiteral) {
         cr.statements.push_back(
-            "Reduced system as printed (Eq. 12, b = mu2 without the integral gain gamma): SPEC §8 "
+            "Reduced system as printed (Eq. 12, b = mu2 without the integral gain gamma): "
+            "docs/model.md §8 "
             "reads the missing k3 as a typo; these certificates are for the literal equation.");
       }
       cr.statements.push_back(
           "The paper's reduced system Eq. 12 is not equivalent to its reaching law Eq. 11: it "
           "replaces the linear term beta mu1(s) s by beta mu1 |s|^{1/2} sgn(s), an STA with a "
-          "larger square-root gain (SPEC §8 item 1). The certificate is for that system; the "
+          "larger square-root gain (docs/model.md §8 item 1). The certificate is for that system; "
+          "the "
           "'reaching law' rows integrate Eq. 11 itself.");
     }
     report.controllers.push_back(std::move(cr));

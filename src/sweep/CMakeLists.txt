@@ -1,4 +1,4 @@
-# Monte Carlo sweeps (issue 7): [sweep] specs, counter-based draws, the thread pool, journal,
+# Monte Carlo sweeps: [sweep] specs, counter-based draws, the thread pool, journal,
 # shards and merge, statistics. Built on the scenario library (key-path overrides, validation).
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)

@@ -15,7 +15,8 @@ template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
 ReferenceSample Sample(const PaperTrajectory& r, double t) {
-  // SPEC §11: x = A sin(w t), y = A cos(w t), z = H step(t - t_s) (impulse ignored), yaw fixed.
+  // docs/model.md §11: x = A sin(w t), y = A cos(w t), z = H step(t - t_s) (impulse ignored), yaw
+  // fixed.
   ReferenceSample s;
   const double w = r.angular_frequency, A = r.amplitude;
   const double sn = std::sin(w * t), cs = std::cos(w * t);

@@ -1,4 +1,4 @@
-# Scenario-library unit tests and end-to-end tests of the built `quadsmc` binary (issue 3).
+# Scenario-library unit tests and end-to-end tests of the built `quadsmc` binary.
 find_package(nlohmann_json 3.11 REQUIRED)
 
 file(GLOB cli_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)

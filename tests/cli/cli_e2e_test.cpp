@@ -1,4 +1,4 @@
-// End-to-end tests of the built `quadsmc` binary on the shipped scenarios (issue 3).
+// End-to-end tests of the built `quadsmc` binary on the shipped scenarios.
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -101,7 +101,7 @@ TEST_F(PaperRun, ExitCodeSaysWhetherARunDiverged) {
   bool diverged = false;
   for (const json& r : m["runs"]) diverged |= r["status"] == "diverged";
   EXPECT_EQ(result_->exit_code, diverged ? 3 : 0);
-  // SPEC §12: ASOSMC flies the paper's trajectory stably.
+  // docs/model.md §12: ASOSMC flies the paper's trajectory stably.
   EXPECT_EQ(m["runs"][2]["controller"], "asosmc");
   EXPECT_EQ(m["runs"][2]["status"], "completed");
 }
@@ -341,7 +341,7 @@ TEST(Cli, ControllersOptionRunsOnlyTheNamedOnes) {
 }
 
 TEST(Cli, DivergedRunsAreReportedAndStillWritten) {
-  // SPEC §12: the literal "+g" makes every controller fail quickly.
+  // docs/model.md §12: the literal "+g" makes every controller fail quickly.
   const fs::path d = FreshDir("diverged");
   const CommandResult r = RunCli({"run", Source("scenarios/paper.toml").string(), "--out", "o",
                                   "--set", "model.gravity=paper-literal", "--no-plot"},
@@ -388,14 +388,15 @@ TEST(Cli, FiguresSkippedWithoutInterpreterButRunSucceeds) {
 TEST(Cli, AnOutputFileThatCannotBeWrittenIsExitCodeOne) {
   const fs::path d = FreshDir("io_error");
   fs::create_directories(d / "o" / "metrics.json");  // a folder where a file must go
-  const CommandResult r = RunCli({"run", Source("scenarios/paper.toml").string(), "--out", "o",
-                                  "--controllers", "asosmc", "--set", "simulation.duration=1",
-                                  "--no-plot", "-q"},
-                                 d);
+  const CommandResult r =
+      RunCli({"run", Source("scenarios/paper.toml").string(), "--out", "o", "--controllers",
+              "asosmc", "--set", "simulation.duration=1", "--no-plot", "-q"},
+             d);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("metrics.json"), std::string::npos) << r.err;
   // No temporary file is left behind that could be taken for a result.
-  for (const std::string& f : ListFiles(d / "o")) EXPECT_EQ(f.find(".tmp-"), std::string::npos) << f;
+  for (const std::string& f : ListFiles(d / "o"))
+    EXPECT_EQ(f.find(".tmp-"), std::string::npos) << f;
 }
 
 TEST(Cli, EveryShippedScenarioPassesCheck) {
@@ -427,7 +428,7 @@ TEST(Cli, HelpVersionListAndEquations) {
     EXPECT_NE(list.out.find(name), std::string::npos) << name;
   const CommandResult eq = RunCli({"equations", Source("scenarios/paper.toml").string()}, d);
   EXPECT_EQ(eq.exit_code, 0) << eq.err;
-  // Table 1 substituted: 1/m = 1/0.0627 and l/I_x = 0.0625/0.0569e-3 (SPEC §9: 1098.4).
+  // Table 1 substituted: 1/m = 1/0.0627 and l/I_x = 0.0625/0.0569e-3 (docs/model.md §9: 1098.4).
   EXPECT_NE(eq.out.find("15.9489633"), std::string::npos) << eq.out;
   EXPECT_NE(eq.out.find("1098.4"), std::string::npos);
   EXPECT_NE(eq.out.find("- 9.8"), std::string::npos);  // z up: -g

@@ -1,5 +1,5 @@
-// Table-driven: every validation rule of issue 3 gives exit code 2, a message naming the key
-// path and the value (with file, line and column where the value is in the file), and no
+// Table-driven: every validation rule of the scenario format gives exit code 2, a message naming
+// the key path and the value (with file, line and column where the value is in the file), and no
 // output file.
 #include <regex>
 

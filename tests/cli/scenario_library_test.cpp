@@ -31,7 +31,7 @@ TEST(ScenarioDefaults, EmptyFileIsThePaperExperiment) {
   ASSERT_EQ(s.controllers.size(), 3u);
   EXPECT_EQ(s.controllers[0].law, ReachingLaw::kCsmc);
   EXPECT_EQ(s.controllers[2].law, ReachingLaw::kAsosmc);
-  // SPEC §9 Table 1 and Table 2, §11 solver.
+  // docs/model.md §9 Table 1 and Table 2, §11 solver.
   EXPECT_EQ(s.simulation.nominal.mass, 0.0627);
   EXPECT_EQ(s.simulation.plant.mass, 0.0627);
   EXPECT_EQ(s.simulation.step, 0.005);
@@ -55,7 +55,7 @@ TEST(ScenarioPlant, PlantTableOverridesThePlantOnly) {
 }
 
 TEST(ScenarioControllers, YawDragFollowsTheModelUnlessGiven) {
-  // SPEC §13 item 4: plant and controller must use the same form by default.
+  // docs/model.md §13 item 4: plant and controller must use the same form by default.
   const Scenario s = FromText(
       "[model]\nyaw_drag = \"with-arm\"\n[[controllers]]\npreset = \"asosmc\"\n"
       "[[controllers]]\nname = \"mismatch\"\npreset = \"asosmc\"\n"
@@ -75,7 +75,7 @@ TEST(ScenarioOverrides, SetExistingCreatedAndIndexedKeys) {
   EXPECT_EQ(s.simulation.nominal.mass, 0.08);
   EXPECT_EQ(s.simulation.limits.max_position, 50.0);
   EXPECT_EQ(s.controllers[1].alpha, (AxisArray{1.0, 1.0, 1.0, 1.0, 2.5, 1.0}));
-  // Partial overrides merge into the preset's array (SPEC §9 K33 and epsilon).
+  // Partial overrides merge into the preset's array (docs/model.md §9 K33 and epsilon).
   EXPECT_EQ(s.controllers[0].beta, (AxisArray{0.05, 0.05, 7.0, 12, 12, 12}));
   EXPECT_EQ(s.controllers[0].epsilon, (AxisArray{0.65, 0.65, 0.65, 0.5, 0.5, 0.3}));
   EXPECT_EQ(s.simulation.integrator, IntegratorKind::kRk4);

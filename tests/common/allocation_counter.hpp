@@ -1,6 +1,7 @@
 #pragma once
-// Replaces the global operator new/delete of a test program with counting versions. Include this header in exactly ONE
-// translation unit of a test program: replacement allocation functions may not be inline.
+// Replaces the global operator new/delete of a test program with counting versions. Include this
+// header in exactly ONE translation unit of a test program: replacement allocation functions may
+// not be inline.
 
 #include <atomic>
 #include <cstdlib>

@@ -1,5 +1,5 @@
-// Control math (SPEC §4-7): desired-angle inversion, reaching laws, mu functions, controller
-// configuration validation and the differentiators.
+// Control math (docs/model.md §4-7): desired-angle inversion, reaching laws, mu functions,
+// controller configuration validation and the differentiators.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -73,7 +73,7 @@ TEST(ReachingLaws, AsosmcIsSuperTwistingPlusTheLinearTerm) {
 }
 
 TEST(MuFunctions, LimitsMatchThePaperProse) {
-  // SPEC §7: mu1 -> 1 and mu2 -> 0 as |s| -> 0; both -> 1/eps as |s| grows.
+  // docs/model.md §7: mu1 -> 1 and mu2 -> 0 as |s| -> 0; both -> 1/eps as |s| grows.
   for (double eps : {0.5, 0.65, 0.9}) {
     for (double sign : {-1.0, 1.0}) {
       EXPECT_NEAR(Mu1(sign * 1e-9, eps), 1.0, 1e-8);
@@ -90,7 +90,7 @@ TEST(MuFunctions, LimitsMatchThePaperProse) {
       prev1 = Mu1(s, eps);
       prev2 = Mu2(s, eps);
     }
-    // The recommended mu2 is (mu1 - 1)/(1 - eps) (SPEC §7 table).
+    // The recommended mu2 is (mu1 - 1)/(1 - eps) (docs/model.md §7 table).
     EXPECT_NEAR(Mu2(0.8, eps), (Mu1(0.8, eps) - 1.0) / (1.0 - eps), 1e-14);
   }
   // The rejected non-inverted mu1 falls to eps; the literal mu2 is singular at eps = 1/2.
@@ -122,7 +122,7 @@ TEST(ControllerConfig, Table2PresetsAreValidAndMapTheGains) {
     EXPECT_NO_THROW(c->Validate()) << n;
   }
   const ControllerConfig a = AsosmcTable2(), b = AsosmcTable2(AsosmcGainMapping::kBetaK32);
-  EXPECT_EQ(a.beta[kZ], 12.0);  // beta = K33 (SPEC §9 recommended)
+  EXPECT_EQ(a.beta[kZ], 12.0);  // beta = K33 (docs/model.md §9 recommended)
   EXPECT_EQ(a.gamma[kZ], 15.0);
   EXPECT_EQ(b.beta[kZ], 15.0);
   EXPECT_EQ(b.gamma[kZ], 12.0);
@@ -185,7 +185,7 @@ TEST(CascadeController, HoverOnTheReferenceGivesHoverThrustAndNoTorque) {
 }
 
 TEST(CascadeController, ClosedLoopSlidingDynamicsEqualTheReachingLaw) {
-  // SPEC §6: with exact model knowledge, s' = R on the position channels. Check by finite
+  // docs/model.md §6: with exact model knowledge, s' = R on the position channels. Check by finite
   // differences of s along the model's flow under a held input.
   const VehicleParameters p = PaperTable1Parameters();
   const ControllerConfig c = AsosmcTable2();

@@ -1,4 +1,5 @@
-// The Euler-rate model (SPEC §2), the mixer (SPEC §3) and parameter validation (SPEC §9).
+// The Euler-rate model (docs/model.md §2), the mixer (docs/model.md §3) and parameter validation
+// (docs/model.md §9).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,7 +28,7 @@ TEST(EulerRateModel, HoverIsAnEquilibrium) {
 }
 
 TEST(EulerRateModel, LiteralPlusGravityDoublesTheFall) {
-  // SPEC §13 item 1: with "+g", hover thrust accelerates the vehicle up by 2 g.
+  // docs/model.md §13 item 1: with "+g", hover thrust accelerates the vehicle up by 2 g.
   const VehicleParameters p = PaperTable1Parameters();
   ModelOptions o;
   o.gravity = GravitySign::kPaperLiteral;
@@ -41,17 +42,18 @@ TEST(EulerRateModel, EachTermHasTheSpecSign) {
   const VehicleParameters p = PaperTable1Parameters();
   const EulerRateModel model(p, ModelOptions{});
   EulerRateModel::State x = EulerRateModel::State::Zero(), xdot;
-  // Positive u2 rolls positive, u3 pitches positive, u4 yaws positive (SPEC §2 rows 4-6).
+  // Positive u2 rolls positive, u3 pitches positive, u4 yaws positive (docs/model.md §2 rows 4-6).
   model.Derivative(x, model.PrepareInput(Vec4(p.mass * p.gravity, 1e-4, 1e-4, 1e-6)), Vec6::Zero(),
                    xdot);
   EXPECT_NEAR(xdot[9], p.arm_length / p.inertia_x * 1e-4, 1e-9);
   EXPECT_NEAR(xdot[10], p.arm_length / p.inertia_y * 1e-4, 1e-9);
   EXPECT_NEAR(xdot[11], 1e-6 / p.inertia_z, 1e-9);
-  // A small positive pitch with level roll tilts thrust towards +x (SPEC §1 thrust direction).
+  // A small positive pitch with level roll tilts thrust towards +x (docs/model.md §1 thrust
+  // direction).
   x[4] = 0.1;
   model.Derivative(x, model.PrepareInput(Vec4(p.mass * p.gravity, 0, 0, 0)), Vec6::Zero(), xdot);
   EXPECT_NEAR(xdot[6], p.gravity * std::sin(0.1), 1e-12);
-  // Drag opposes velocity: -(r/m) v (SPEC §2).
+  // Drag opposes velocity: -(r/m) v (docs/model.md §2).
   x.setZero();
   x[6] = 1.0;
   model.Derivative(x, model.PrepareInput(Vec4(p.mass * p.gravity, 0, 0, 0)), Vec6::Zero(), xdot);
@@ -68,12 +70,12 @@ TEST(EulerRateModel, YawDragFormsDifferByTheArmLength) {
   const Vec4 u(p.mass * p.gravity, 0, 0, 0);
   m1.Derivative(x, m1.PrepareInput(u), Vec6::Zero(), a);
   m2.Derivative(x, m2.PrepareInput(u), Vec6::Zero(), b);
-  EXPECT_NEAR(a[11], -106.0, 0.01);   // r6/I_z = 106 1/s (SPEC §9)
+  EXPECT_NEAR(a[11], -106.0, 0.01);   // r6/I_z = 106 1/s (docs/model.md §9)
   EXPECT_NEAR(b[11], -6.625, 0.001);  // r6 l/I_z = 6.625 1/s
 }
 
 TEST(EulerRateModel, GyroscopicSignsOpposeBetweenRollAndPitch) {
-  // SPEC §2: -(Jr/Ix) q w in roll and +(Jr/Iy) p w in pitch (physical default).
+  // docs/model.md §2: -(Jr/Ix) q w in roll and +(Jr/Iy) p w in pitch (physical default).
   const VehicleParameters p = PaperTable1Parameters();
   const EulerRateModel model(p, ModelOptions{});
   const Vec4 u(p.mass * p.gravity, 0, 0, 1e-6);  // yaw torque: w != 0
@@ -127,12 +129,12 @@ TEST(Mixer, InverseInvertsTheForwardMap) {
 TEST(Mixer, SpecConventionRowsAndSignedSum) {
   const VehicleParameters p = PaperTable1Parameters();
   const Mixer mixer(p, MixerOptions{});
-  // Rotor 1 alone: thrust b, roll +b, no pitch, yaw +a (SPEC §3).
+  // Rotor 1 alone: thrust b, roll +b, no pitch, yaw +a (docs/model.md §3).
   const Vec4 u = mixer.InputsFromSquaredSpeeds(Vec4(1, 0, 0, 0));
   EXPECT_TRUE(
       NearMax(u, Vec4(p.thrust_coefficient, p.thrust_coefficient, 0, p.torque_coefficient), 1e-18));
   EXPECT_DOUBLE_EQ(mixer.SignedSpeedSum(Vec4(1, 2, 3, 4)), -1 + 2 - 3 + 4);
-  // Hover: four equal speeds sqrt(m g / 4 b) = 3.74 rad/s (SPEC §9).
+  // Hover: four equal speeds sqrt(m g / 4 b) = 3.74 rad/s (docs/model.md §9).
   const Vec4 w = mixer.RotorSpeedsFromInputs(Vec4(p.mass * p.gravity, 0, 0, 0));
   EXPECT_NEAR(w[0], 3.74, 0.005);
   EXPECT_NEAR(mixer.SignedSpeedSum(w), 0.0, 1e-12);
@@ -157,7 +159,7 @@ TEST(VehicleParameters, PresetsAreValid) {
     EXPECT_NO_THROW(p->Validate()) << name;
   }
   EXPECT_FALSE(VehicleParametersPreset("no-such-preset").has_value());
-  const VehicleParameters t1 = PaperTable1Parameters();  // Table 1 as printed (SPEC §9)
+  const VehicleParameters t1 = PaperTable1Parameters();  // Table 1 as printed (docs/model.md §9)
   EXPECT_EQ(t1.mass, 0.0627);
   EXPECT_EQ(t1.inertia_x, 0.0569e-3);
   EXPECT_EQ(t1.thrust_coefficient, 0.0110);

@@ -1,5 +1,5 @@
-// References (analytic derivatives), disturbances (SPEC §10 gating) and metrics on signals with
-// known answers.
+// References (analytic derivatives), disturbances (docs/model.md §10 gating) and metrics on signals
+// with known answers.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The closed loop (SPEC §11, §12, §14): the paper scenario's ordering, negative tests,
+// The closed loop (docs/model.md §11, §12, §14): the paper scenario's ordering, negative tests,
 // determinism, online metrics and the divergence status.
 #include "quadsmc/simulation/simulation.hpp"
 
@@ -23,7 +23,7 @@ struct PaperRuns {
 
 const PaperRuns& Paper() {
   static const PaperRuns runs = [] {
-    const SimulationConfig cfg;  // every default is the paper scenario (SPEC §13 defaults)
+    const SimulationConfig cfg;  // every default is the paper scenario (docs/model.md §13 defaults)
     return PaperRuns{Simulate(cfg, CsmcTable2()), Simulate(cfg, SosmcTable2()),
                      Simulate(cfg, AsosmcTable2())};
   }();
@@ -38,7 +38,7 @@ TEST(PaperScenario, AsosmcCompletesTheSixtySecondFlight) {
 }
 
 TEST(PaperScenario, AsosmcTracksAttitudeBestAfterTheDisturbance) {
-  // SPEC §12: ASOSMC's attitude errors are far smaller than SOSMC's and CSMC's. A diverged
+  // docs/model.md §12: ASOSMC's attitude errors are far smaller than SOSMC's and CSMC's. A diverged
   // run's window covers only its flown part, which can only flatter it.
   const auto& a = Window(Paper().asosmc, "after_disturbance");
   for (const RunResult* other : {&Paper().sosmc, &Paper().csmc}) {
@@ -60,14 +60,14 @@ TEST(PaperScenario, AsosmcTracksHorizontalPositionBestAfterTheDisturbance) {
 }
 
 TEST(PaperScenario, AsosmcZErrorUnderTheDisturbanceIsSmallButNotZero) {
-  // SPEC §7 consequence: mu2 -> 0 removes the integral action on the surface (3.7 mm RMS).
+  // docs/model.md §7 consequence: mu2 -> 0 removes the integral action on the surface (3.7 mm RMS).
   const double z = Window(Paper().asosmc, "after_disturbance").axes[kZ].rmse;
   EXPECT_GT(z, 1e-3);
   EXPECT_LT(z, 1e-2);
 }
 
 TEST(PaperScenario, CsmcChattersMoreThanTheSecondOrderLaws) {
-  // Total variation per second of the roll/pitch inputs before the disturbance (SPEC §12).
+  // Total variation per second of the roll/pitch inputs before the disturbance (docs/model.md §12).
   const auto tv = [](const RunResult& r, int i) {
     return Window(r, "before_disturbance").inputs[i].total_variation_rate;
   };
@@ -84,7 +84,7 @@ SimulationConfig ShortPaper(double duration) {
 
 TEST(NegativeTests, LiteralPlusGravityDiverges) {
   SimulationConfig cfg;
-  cfg.model.gravity = GravitySign::kPaperLiteral;  // SPEC §12
+  cfg.model.gravity = GravitySign::kPaperLiteral;  // docs/model.md §12
   for (const ControllerConfig& c : {SosmcTable2(), AsosmcTable2()}) {
     const RunResult r = Simulate(cfg, c);
     EXPECT_EQ(r.status, RunStatus::kDiverged) << c.name;
@@ -98,7 +98,8 @@ TEST(NegativeTests, LiteralPlusGravityDiverges) {
 }
 
 TEST(NegativeTests, YawDragMismatchDivergesWithinASecond) {
-  // SPEC §2/§12: r6 l/I_z in the plant and r6/I_z in the controller make yaw self-exciting.
+  // docs/model.md §2/§12: r6 l/I_z in the plant and r6/I_z in the controller make yaw
+  // self-exciting.
   SimulationConfig cfg = ShortPaper(5.0);
   cfg.model.yaw_drag = YawDragForm::kWithArm;
   const RunResult r = Simulate(cfg, AsosmcTable2());
@@ -138,7 +139,7 @@ TEST(Metrics, OnlineEqualsFromTheLog) {
 }
 
 TEST(Timing, ContinuousInLoopAlsoFliesAsosmc) {
-  // SPEC §12: both timings give the same ASOSMC behaviour.
+  // docs/model.md §12: both timings give the same ASOSMC behaviour.
   SimulationConfig cfg;
   cfg.timing = ControllerTiming::kContinuous;
   const RunResult c = Simulate(cfg, AsosmcTable2());

@@ -1,5 +1,5 @@
 #pragma once
-// Shared helpers of the core tests: one matrix comparison (STYLE.md habit 9) and seeded draws.
+// Shared helpers of the core tests: one matrix comparison and seeded draws.
 
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@ template <class A, class B>
                                        << "\na = " << a.transpose() << "\nb = " << b.transpose();
 }
 
-/// The tests' only random source: seeded, so every failure reproduces (STYLE.md habit 11).
+/// The tests' only random source: seeded, so every failure reproduces.
 inline std::mt19937_64& Rng() {
   static std::mt19937_64 rng(20231108);
   return rng;

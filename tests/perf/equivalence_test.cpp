@@ -8,12 +8,12 @@
 //
 // The goldens hold only for the libm of the generating machine and skip elsewhere. There the
 // physics is still checked, on any libm, by the path-agreement tests below and by the property
-// tests of tests/core: hover is an equilibrium and every right-hand-side term has its SPEC sign
-// (model_test), Eq. 4 inverts Eq. 3 and the closed-loop sliding dynamics equal the reaching law
-// (control_test), each integrator shows its order under step halving (integration_order_test),
+// tests of tests/core: hover is an equilibrium and every right-hand-side term has its docs/model.md
+// §2 sign (model_test), Eq. 4 inverts Eq. 3 and the closed-loop sliding dynamics equal the reaching
+// law (control_test), each integrator shows its order under step halving (integration_order_test),
 // the references' derivatives match central differences and the metrics of known signals their
-// closed forms (reference_disturbance_metrics_test), and the paper's flights track and the SPEC
-// §12 variants diverge (simulation_test).
+// closed forms (reference_disturbance_metrics_test), and the paper's flights track and the
+// docs/model.md §12 variants diverge (simulation_test).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,9 +1,9 @@
 #pragma once
 // The cases of the equivalence tests: the scenario matrix (every controller, integrator, timing
-// and SPEC §13 option whose code path the optimised step loop touches), 24 randomised flights,
-// and unit cases of the model, controller and disturbance evaluator on fixed seeded inputs.
-// Shared by the golden generator (golden_generate.cpp) and the tests, so both compute exactly the
-// same values. Every checksum of a run goes through RunChecksum.
+// and docs/model.md §13 option whose code path the optimised step loop touches), 24 randomised
+// flights, and unit cases of the model, controller and disturbance evaluator on fixed seeded
+// inputs. Shared by the golden generator (golden_generate.cpp) and the tests, so both compute
+// exactly the same values. Every checksum of a run goes through RunChecksum.
 
 #include <cmath>
 #include <cstdint>
@@ -185,7 +185,7 @@ inline std::vector<GoldenCase> GoldenCases() {
     s.duration = 35.0;
     add("paper-h1ms-ts5ms", s, c);
   }
-  // Disturbance variants (SPEC §10, §13 items 15-17).
+  // Disturbance variants (docs/model.md §10, §13 items 15-17).
   {
     SimulationConfig s;
     s.disturbance = PaperDisturbance(true, 20.0);
@@ -213,7 +213,7 @@ inline std::vector<GoldenCase> GoldenCases() {
     s.disturbance = PaperDisturbance(false, 0.0);
     add("disturbance-from-0", s, SosmcTable2());
   }
-  // Other references (SPEC §11).
+  // Other references (docs/model.md §11).
   {
     SimulationConfig s;
     s.duration = 20.0;
@@ -226,7 +226,7 @@ inline std::vector<GoldenCase> GoldenCases() {
     s.timing = ControllerTiming::kContinuous;
     add("figure-eight-continuous", s, AsosmcTable2());
   }
-  // Controller options (SPEC §13 items 6, 9-14, 24, 25).
+  // Controller options (docs/model.md §13 items 6, 9-14, 24, 25).
   {
     SimulationConfig s;
     s.duration = 35.0;
@@ -263,7 +263,7 @@ inline std::vector<GoldenCase> GoldenCases() {
     arm.model.yaw_drag = YawDragForm::kWithArm;
     add("yaw-drag-arm", arm, c);
   }
-  // Plant options and mismatch (SPEC §13 items 1-5; plant != nominal); diverging runs.
+  // Plant options and mismatch (docs/model.md §13 items 1-5; plant != nominal); diverging runs.
   {
     SimulationConfig s;
     s.duration = 35.0;
@@ -279,7 +279,7 @@ inline std::vector<GoldenCase> GoldenCases() {
     s.initial.euler_rates = Vec3(0.1, 0.0, -0.1);
     add("plant-mismatch", s, AsosmcTable2());
     s = {};
-    s.model.gravity = GravitySign::kPaperLiteral;  // SPEC §12: breaks every controller
+    s.model.gravity = GravitySign::kPaperLiteral;  // docs/model.md §12: breaks every controller
     add("gravity-literal", s, AsosmcTable2());
     s = {};
     s.duration = 5.0;

@@ -1,4 +1,4 @@
-# The plotting tool's tests (tools/plot, issue 4): Python unittest modules run by CTest with
+# The plotting tool's tests (tools/plot): Python unittest modules run by CTest with
 # the interpreter cmake/QuadsmcPlotPython.cmake found. Without one they are reported skipped.
 include(${PROJECT_SOURCE_DIR}/cmake/QuadsmcPlotPython.cmake)
 

@@ -182,7 +182,7 @@ def make_outdir(path: str, duration: float = 6.0, step: float = 0.005, onset=3.0
     with open(os.path.join(path, "metrics.json"), "w", encoding="utf-8") as f:
         json.dump(metrics, f, indent=2)
     if manifest:
-        # Keys and values as `quadsmc run` records them (SPEC §13 options in force).
+        # Keys and values as `quadsmc run` records them (docs/model.md §13 options in force).
         options = {"model.gravity": "z-up", "model.pitch_gyro": "physical",
                    "model.yaw_drag": "control-law", "disturbance.onset": onset or 0.0,
                    "reference.kind": "paper", "reference.angular_frequency": 1.0,

@@ -1,4 +1,4 @@
-# Tests of the stability analysis (issue 5, SPEC §8). The `quadsmc stability` output functions
+# Tests of the stability analysis (docs/model.md §8). The `quadsmc stability` output functions
 # (app/stability_command.cpp) are compiled in directly, so they are tested without the CLI.
 find_package(nlohmann_json 3.11 REQUIRED)
 file(GLOB stability_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)

@@ -1,4 +1,4 @@
-// STYLE.md habit 2: the reduced-system step loops perform no heap allocation. Every operator new
+// The reduced-system step loops perform no heap allocation. Every operator new
 // of this test program is counted; a whole reduced-system run (validation, step choice, the loop)
 // must add none.
 #include <gtest/gtest.h>

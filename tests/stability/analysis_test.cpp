@@ -1,4 +1,4 @@
-// The per-channel analysis of a scenario (issue 5) and the `quadsmc stability` output.
+// The per-channel analysis of a scenario and the `quadsmc stability` output.
 
 #include <gtest/gtest.h>
 
@@ -27,7 +27,7 @@ bool Contains(const std::vector<std::string>& v, const std::string& needle) {
   return false;
 }
 
-// The paper scenario (SPEC defaults) with the three Table 2 controllers, analysed once.
+// The paper scenario (docs/model.md defaults) with the three Table 2 controllers, analysed once.
 class PaperScenario : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -46,8 +46,8 @@ class PaperScenario : public ::testing::Test {
 };
 
 TEST_F(PaperScenario, InitialSlidingValuesOfThePositionChannelsByHand) {
-  // Zero initial state, x_d = 2 sin t, y_d = 2 cos t, z_d = 1.5 H(t - 1), c = 2.5 (SPEC §11):
-  // s_x = c (0 - 0) + (0 - 2) = -2, s_y = c (0 - 2) + 0 = -5, s_z = 0, s_yaw = 0.
+  // Zero initial state, x_d = 2 sin t, y_d = 2 cos t, z_d = 1.5 H(t - 1), c = 2.5 (docs/model.md
+  // §11): s_x = c (0 - 0) + (0 - 2) = -2, s_y = c (0 - 2) + 0 = -5, s_z = 0, s_yaw = 0.
   for (const auto& c : {SosmcTable2(), AsosmcTable2()}) {
     const auto s0 = InitialSlidingValues(sim_, c);
     EXPECT_DOUBLE_EQ(s0[kX], -2.0);
@@ -66,7 +66,8 @@ TEST_F(PaperScenario, InitialSlidingValuesAreWhatTheSimulatorLogsAtTimeZero) {
     ASSERT_FALSE(run.log.empty());
     ASSERT_EQ(run.log.front().t, 0.0);
     for (int i = 0; i < kNumAxes; ++i) {
-      EXPECT_EQ(s0[i], run.log.front().controller[CascadeController::kSlidingColumn + i]) << c.name << " " << kAxisNames[i];
+      EXPECT_EQ(s0[i], run.log.front().controller[CascadeController::kSlidingColumn + i])
+          << c.name << " " << kAxisNames[i];
     }
   }
 }
@@ -78,7 +79,7 @@ TEST_F(PaperScenario, CsmcIsNotApplicable) {
 }
 
 TEST_F(PaperScenario, ZStepPointReproducesTheSpecTable) {
-  // SPEC §8 item 7 is the z channel after the step, from rest: s0 = -c H = -3.75.
+  // docs/model.md §8 item 7 is the z channel after the step, from rest: s0 = -c H = -3.75.
   const auto& sz = Point(Sosmc().channels[kZ], FreezePoint::kStep);
   EXPECT_DOUBLE_EQ(sz.s, -3.75);
   ASSERT_TRUE(sz.lyapunov.certified());

@@ -1,5 +1,5 @@
-// SPEC §8: closed-form A, P, Q, the numerical Lyapunov solution, and the worked values of
-// SPEC §8 item 7 (the z channel after the step, s0 = -3.75).
+// docs/model.md §8: closed-form A, P, Q, the numerical Lyapunov solution, and the worked values of
+// docs/model.md §8 item 7 (the z channel after the step, s0 = -3.75).
 
 #include "quadsmc/stability/lyapunov.hpp"
 
@@ -15,10 +15,10 @@
 namespace quadsmc::stability {
 namespace {
 
-// Half a unit of the last digit SPEC §8 item 7 prints: "to their printed precision".
+// Half a unit of the last digit docs/model.md §8 item 7 prints: "to their printed precision".
 constexpr double Printed(double unit) { return 0.5 * unit; }
 
-// Max-norm comparison of two 2x2 matrices (STYLE.md habit 9: one helper for matrices).
+// Max-norm comparison of two 2x2 matrices (one helper for matrices).
 ::testing::AssertionResult MatNear(const Mat2& a, const Mat2& b, double tol) {
   const double err = (a - b).cwiseAbs().maxCoeff();
   if (err <= tol) return ::testing::AssertionSuccess();
@@ -27,7 +27,7 @@ constexpr double Printed(double unit) { return 0.5 * unit; }
                                        << b;
 }
 
-constexpr double kS0 = -3.75;  // SPEC §8 item 7: c e = 2.5 * (-1.5), e' = 0
+constexpr double kS0 = -3.75;  // docs/model.md §8 item 7: c e = 2.5 * (-1.5), e' = 0
 
 TEST(SpecWorkedExample, SosmcZRow) {
   const FrozenGainAnalysis r = AnalyzeFrozenGains({1.0, 15.0}, Vec2(kS0, 0.0));
@@ -68,7 +68,7 @@ TEST(SpecWorkedExample, AsosmcZRowFromTable2Gains) {
 }
 
 TEST(SpecWorkedExample, PaperLiteralEq12DropsTheIntegralGain) {
-  // SPEC §13 item 28 option: Eq. 12 as printed, x2' = -mu2 sgn(x1), so b = mu2 = 1.4835.
+  // docs/model.md §13 item 28 option: Eq. 12 as printed, x2' = -mu2 sgn(x1), so b = mu2 = 1.4835.
   const ChannelGains g = FrozenChannelGains(AsosmcTable2(), kZ, FreezePoint::kGiven, kS0,
                                             ReducedSystemForm::kPaperLiteral);
   EXPECT_NEAR(g.gains.b, 1.4835, Printed(1e-4));
@@ -80,8 +80,8 @@ TEST(SpecWorkedExample, PaperLiteralEq12DropsTheIntegralGain) {
 }
 
 TEST(SpecWorkedExample, AsosmcFrozenAtZeroHasNoCertificate) {
-  // SPEC §8 item 7 last row and item 3: mu2(0) = 0, so b = 0, sigma = 0, T = "infinity" is not
-  // a time: the analysis must report the missing certificate, not a number.
+  // docs/model.md §8 item 7 last row and item 3: mu2(0) = 0, so b = 0, sigma = 0, T = "infinity" is
+  // not a time: the analysis must report the missing certificate, not a number.
   const ChannelGains g = FrozenChannelGains(AsosmcTable2(), kZ, FreezePoint::kZero);
   EXPECT_EQ(g.mu2, 0.0);
   EXPECT_EQ(g.gains.b, 0.0);
@@ -100,7 +100,7 @@ TEST(SpecWorkedExample, AsosmcFrozenAtZeroHasNoCertificate) {
 }
 
 TEST(FrozenGains, ClosedFormPAndQSatisfyTheLyapunovEquation) {
-  // A^T P + P A = -Q holds identically in a and b (SPEC §8, verified symbolically there).
+  // A^T P + P A = -Q holds identically in a and b (docs/model.md §8, verified symbolically there).
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> log_gain(-3.0, 2.0);
   for (int i = 0; i < 500; ++i) {
@@ -111,9 +111,9 @@ TEST(FrozenGains, ClosedFormPAndQSatisfyTheLyapunovEquation) {
     const double scale = 2.0 * a.norm() * p.norm() + q.norm();
     EXPECT_LE(residual.norm(), 8.0 * 2.2e-16 * scale) << "a = " << g.a << ", b = " << g.b;
     EXPECT_NEAR(q.determinant(), 0.5 * g.a * g.a * g.b, 1e-12 * q.norm() * q.norm())
-        << "det Q = a^2 b / 2 (SPEC §8)";
+        << "det Q = a^2 b / 2 (docs/model.md §8)";
     EXPECT_NEAR(p.determinant(), 0.25 * (g.a * g.a + 8.0 * g.b), 1e-12 * p.norm() * p.norm())
-        << "det P = (a^2 + 8 b) / 4 (SPEC §8)";
+        << "det P = (a^2 + 8 b) / 4 (docs/model.md §8)";
   }
 }
 
@@ -155,7 +155,7 @@ TEST(FrozenGains, NegativeOrNonFiniteGainsAreReportedNotComputed) {
   const auto nan = AnalyzeFrozenGains({std::nan(""), 1.0}, Vec2(1.0, 0.0));
   EXPECT_EQ(nan.failure, CertificateFailure::kNonFiniteGains);
   EXPECT_FALSE(nan.convergence_time.has_value());
-  // The literal mu2 of SPEC §7 is singular at eps = 1/2 (the Table 2 attitude value).
+  // The literal mu2 of docs/model.md §7 is singular at eps = 1/2 (the Table 2 attitude value).
   ControllerConfig c = AsosmcTable2();
   c.mu2_form = Mu2Form::kPaperLiteral;
   const ChannelGains g = FrozenChannelGains(c, kRoll, FreezePoint::kZero);

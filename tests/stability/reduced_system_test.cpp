@@ -18,7 +18,8 @@ const std::vector<PerturbationTerm> kNoPerturbation;
 
 TEST(ReducedSystem, PropertyConvergesBeforeTheBoundForRandomPositiveGains) {
   // Whenever A is Hurwitz and P, Q are positive definite, the simulated reduced system must
-  // reach the origin before T(x0) (SPEC §8 Eq. 20). Seeded draws: every failure reproduces.
+  // reach the origin before T(x0) (docs/model.md §8 Eq. 20). Seeded draws: every failure
+  // reproduces.
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> log_gain(-0.5, 1.3), s(-5.0, 5.0), z(-1.0, 1.0);
   ReducedSimulationOptions o;
@@ -40,7 +41,7 @@ TEST(ReducedSystem, PropertyConvergesBeforeTheBoundForRandomPositiveGains) {
                              << ": " << m.Describe();
     EXPECT_LE(m.time, t_bound) << "a = " << g.a << ", b = " << g.b << ", T = " << t_bound;
   }
-  EXPECT_EQ(certified, 40);  // positive gains always give a certificate (SPEC §8)
+  EXPECT_EQ(certified, 40);  // positive gains always give a certificate (docs/model.md §8)
 }
 
 TEST(ReducedSystem, ZeroIntegralGainMatchesTheClosedFormDecay) {
@@ -80,9 +81,9 @@ TEST(ReducedSystem, IntegralGainBelowTheBoundCannotHoldTheOrigin) {
 }
 
 TEST(ReducedSystem, AsosmcReachingLawLosesIntegralActionOnTheSurface) {
-  // SPEC §7 and §12: mu2 -> 0 at s = 0 removes the integral action exactly where a persistent
-  // perturbation needs it. Eq. 11 with Table 2 z gains converges without a perturbation but
-  // not with d_z' = 0.25 cos(0.5 t); frozen at s0, the STA (b = 22) rejects the same rho.
+  // docs/model.md §7 and §12: mu2 -> 0 at s = 0 removes the integral action exactly where a
+  // persistent perturbation needs it. Eq. 11 with Table 2 z gains converges without a perturbation
+  // but not with d_z' = 0.25 cos(0.5 t); frozen at s0, the STA (b = 22) rejects the same rho.
   const ControllerConfig c = AsosmcTable2();
   const AsosmcChannel ch{c.alpha[kZ], c.beta[kZ], c.gamma[kZ], c.epsilon[kZ]};
   const std::vector<PerturbationTerm> rho = {{0.25, 0.5, 0.0}};

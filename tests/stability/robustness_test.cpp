@@ -49,7 +49,7 @@ TEST(MorenoOsorio, NecessaryConditionIsIntegralGainAboveL) {
 }
 
 TEST(DerivativeBound, PaperDisturbanceGated) {
-  const DisturbanceSpec d = PaperDisturbance();  // on at 30 s, gated (SPEC §10 default)
+  const DisturbanceSpec d = PaperDisturbance();  // on at 30 s, gated (docs/model.md §10 default)
   const VehicleParameters nominal = PaperTable1Parameters();
   const auto x = DisturbanceDerivativeBound(d, kX, DisturbanceMode::kAcceleration, nominal, 60.0);
   EXPECT_TRUE(x.active);

@@ -1,4 +1,4 @@
-# Sweep tests (issue 7): draws, specs, rows, statistics, determinism across threads, shards and
+# Sweep tests: draws, specs, rows, statistics, determinism across threads, shards and
 # resumes, and end-to-end runs of the `quadsmc` binary (a real SIGKILL part-way, exit codes).
 if(NOT TARGET quadsmc_sweep)
   return()

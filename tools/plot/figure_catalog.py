@@ -31,7 +31,7 @@ CATALOG = (
     FigureEntry("sliding_variables", (_P, 6.2),
                 "Sliding variables s = c e + e' of the six channels."),
     FigureEntry("asosmc_mu", (_P, 7.0),
-                "Adaptive gains mu1 and mu2 of the runs with law asosmc, per channel (SPEC §7)."),
+                "Adaptive gains mu1 and mu2 of the runs with law asosmc, per channel (docs/model.md §7)."),
     FigureEntry("input_spectra", (_P, 2.8),
                 "Power spectral density of the attitude inputs u2..u4 (Welch, Hann window, "
                 "whole run, mean removed); chattering appears as power above the cutoff."),

@@ -384,7 +384,7 @@ def fig6_inputs(fig, plot: Plot):
 
 
 def asosmc_mu(fig, plot: Plot):
-    """mu1 and mu2 of every ASOSMC run, per channel (SPEC §7)."""
+    """mu1 and mu2 of every ASOSMC run, per channel (docs/model.md §7)."""
     runs = [r for r in plot.with_data if r.law == "asosmc"]
     gs = fig.add_gridspec(7, 2, height_ratios=[0.3] + [1.0] * 6)
     legend_ax = fig.add_subplot(gs[0, :])

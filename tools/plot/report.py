@@ -216,13 +216,13 @@ def options_blocks(manifest: dict) -> list:
     rows, _ = spec_options.classify(manifest.get("options"))
     differ = [r for r in rows if r.relation == spec_options.DIFFERS]
     silent = [r for r in rows if r.relation == spec_options.SILENT]
-    blocks = [Heading(2, "Options and the paper's literal text (SPEC §13)")]
+    blocks = [Heading(2, "Options and the paper's literal text (docs/model.md §13)")]
     if not isinstance(manifest.get("options"), dict):
         blocks.append(Para("manifest.json has no \"options\": the options in force are unknown."))
         return blocks
 
     def table(selected):
-        return Table(("§13", "item", "paper's literal text", "SPEC default", "in force"),
+        return Table(("§13", "item", "paper's literal text", "default", "in force"),
                      tuple((str(r.item.number), r.item.item, r.item.paper_literal,
                             r.item.spec_default,
                             "; ".join(f"`{k}` = {v}" for k, v in r.in_force))
@@ -230,7 +230,7 @@ def options_blocks(manifest: dict) -> list:
 
     blocks.append(Para(f"{len(differ)} option(s) in force differ from what the paper's text "
                        "literally says (mostly because the literal reading is a typo or breaks "
-                       "the loop; the reason for each is in SPEC §2-§11):"))
+                       "the loop; the reason for each is in docs/model.md §2-§11):"))
     if differ:
         blocks.append(table(differ))
     blocks.append(Para(f"{len(silent)} option(s) set what the paper does not state (a choice):"))

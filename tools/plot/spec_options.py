@@ -1,4 +1,4 @@
-"""SPEC §13: each ambiguity's paper-literal reading, the SPEC default, and the value in force.
+"""docs/model.md §13: each ambiguity's paper-literal reading, the SPEC default, and the value in force.
 
 manifest.json "options" maps the key path of every §13 option in force to its value
 ("model.gravity": "z-up", "controllers.asosmc.mu2_form": "ratio", ...; the names of
@@ -56,7 +56,7 @@ SPEC13 = (
              "r6/I_z in plant and controller",
              ((r"model\.yaw_drag", ("with-arm",)), (_CTRL + r"yaw_drag", ("control-law",)))),
     SpecItem(5, "Mixer signs and rotor numbering", "not stated (the signs are lost)",
-             "SPEC §3 plus convention, w^2 clamped at 0",
+             "docs/model.md §3 plus convention, w^2 clamped at 0",
              ((r"model\.mixer\..*", ANY),), silent=True),
     SpecItem(6, "Equivalent-control error term", "-c e", "-c e' (rate error)",
              ((_CTRL + r"error_term", ("paper-literal",)),)),

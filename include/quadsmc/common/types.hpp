@@ -1,5 +1,5 @@
 #pragma once
-/// @file Fixed-size linear-algebra types used everywhere (STYLE.md habit 2: no heap in kernels).
+/// @file Fixed-size linear-algebra types used everywhere (no heap in kernels).
 
 #include <Eigen/Core>
 #include <array>
@@ -11,7 +11,8 @@ using Vec4 = Eigen::Vector4d;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat4 = Eigen::Matrix4d;
 
-/// Index of each of the six controlled degrees of freedom (SPEC §5: s1..s6 belong to these).
+/// Index of each of the six controlled degrees of freedom (docs/model.md §5: s1..s6 belong to
+/// these).
 enum Axis : int { kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
 inline constexpr int kNumAxes = 6;
 inline constexpr std::array<const char*, kNumAxes> kAxisNames = {"x",    "y",     "z",

@@ -1,5 +1,5 @@
 #pragma once
-/// @file First and second derivatives of the desired angles (SPEC §6 item 8, §13 item 13).
+/// @file First and second derivatives of the desired angles (docs/model.md §6 item 8, §13 item 13).
 
 #include "quadsmc/control/controller_config.hpp"
 

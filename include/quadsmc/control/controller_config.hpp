@@ -1,5 +1,6 @@
 #pragma once
-/// @file Configuration of the cascaded sliding-mode controller (SPEC §4-7, §9 Table 2, §13).
+/// @file Configuration of the cascaded sliding-mode controller (docs/model.md §4-7, §9 Table 2,
+/// §13).
 
 #include <optional>
 #include <string>
@@ -18,39 +19,39 @@ enum class ReachingLaw {
   kAsosmc,  ///< the paper's advanced SOSMC, Eq. 11
 };
 
-/// SPEC §13 item 6.
+/// docs/model.md §13 item 6.
 enum class EquivalentErrorTerm {
   kRateError,     ///< -c e' (default; makes s' = R)
   kPaperLiteral,  ///< -c e as printed
 };
 
-/// SPEC §13 item 13: how phi_d', phi_d'', theta_d', theta_d'' are obtained.
+/// docs/model.md §13 item 13: how phi_d', phi_d'', theta_d', theta_d'' are obtained.
 enum class DesiredAngleDerivative {
   kBackwardDifference,  ///< Simulink Derivative block, initial output 0, cascaded (default)
   kCommandFilter,       ///< critically damped 2nd-order filter, natural frequency w_n
   kZero,                ///< treated as disturbance
 };
 
-/// SPEC §13 item 14: the angles used in u1 = u_z / (c phi c theta).
+/// docs/model.md §13 item 14: the angles used in u1 = u_z / (c phi c theta).
 enum class ThrustAngles {
   kActual,   ///< measured phi, theta (default)
   kDesired,  ///< phi_d, theta_d
   kNorm,     ///< u1 = |(u_x, u_y, u_z)|
 };
 
-/// SPEC §13 item 11.
+/// docs/model.md §13 item 11.
 enum class AsosmcGainMapping {
   kBetaK33,  ///< alpha = K31, gamma = K32, beta = K33 (default)
   kBetaK32,  ///< alpha = K31, beta = K32, gamma = K33
 };
 
-/// SPEC §13 item 24.
+/// docs/model.md §13 item 24.
 enum class AngleLimitMode {
   kArctanRange,  ///< desired roll/pitch in the arctan range (-90, 90) deg (default)
   kSaturate,     ///< desired roll/pitch saturated at +-max_desired_tilt
 };
 
-/// SPEC §4 implementation guards (§13 item 25).
+/// docs/model.md §4 implementation guards (§13 item 25).
 struct ControllerGuards {
   bool enabled = true;
   double min_vertical_thrust_ratio = 0.01;  ///< u_z >= ratio * m g
@@ -58,7 +59,7 @@ struct ControllerGuards {
 };
 
 /// One controller of a comparison: the reaching law, its gains and every §13 option.
-/// Gains are in acceleration units, inside the brackets of Eq. 8 (SPEC §9, §13 item 12).
+/// Gains are in acceleration units, inside the brackets of Eq. 8 (docs/model.md §9, §13 item 12).
 struct ControllerConfig {
   std::string name = "asosmc";
   ReachingLaw law = ReachingLaw::kAsosmc;
@@ -75,7 +76,8 @@ struct ControllerConfig {
   DesiredAngleDerivative desired_derivative = DesiredAngleDerivative::kBackwardDifference;
   double filter_natural_frequency = 50.0;  ///< w_n [rad/s] of the command filter
   ThrustAngles thrust_angles = ThrustAngles::kActual;
-  YawDragForm yaw_drag = YawDragForm::kControlLaw;  ///< must match the plant (SPEC §13 item 4)
+  YawDragForm yaw_drag =
+      YawDragForm::kControlLaw;  ///< must match the plant (docs/model.md §13 item 4)
   ControllerGuards guards = {};
   AngleLimitMode angle_limits = AngleLimitMode::kArctanRange;
   double max_desired_tilt = 1.5707963267948966;  ///< [rad], with kSaturate
@@ -84,7 +86,7 @@ struct ControllerConfig {
   void Validate() const;
 };
 
-/// Table 2 presets (SPEC §9).
+/// Table 2 presets (docs/model.md §9).
 ControllerConfig CsmcTable2();
 ControllerConfig SosmcTable2();
 ControllerConfig AsosmcTable2(AsosmcGainMapping mapping = AsosmcGainMapping::kBetaK33);

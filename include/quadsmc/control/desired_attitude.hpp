@@ -1,5 +1,6 @@
 #pragma once
-/// @file Eq. 3 and Eq. 4 (docs/model.md §4): virtual inputs <-> thrust and desired roll/pitch. Pure.
+/// @file Eq. 3 and Eq. 4 (docs/model.md §4): virtual inputs <-> thrust and desired roll/pitch.
+/// Pure.
 
 #include <cmath>
 

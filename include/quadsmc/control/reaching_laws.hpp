@@ -110,8 +110,8 @@ inline ReachingTermT<T> AsosmcReaching(const T& s, const T& z, const AsosmcChann
   const T mu1 = Mu1FromKernel(e, c.epsilon, c.mu1_form);
   const T mu2 = Mu2FromKernel(e, c.epsilon, c.mu2_form);
   const T sg = Sgn(s);
-  return {-c.alpha * math::Sqrt(math::Abs(s)) * sg - c.beta * mu1 * s + z, -c.gamma * mu2 * sg,
-          mu1, mu2};
+  return {-c.alpha * math::Sqrt(math::Abs(s)) * sg - c.beta * mu1 * s + z, -c.gamma * mu2 * sg, mu1,
+          mu2};
 }
 
 }  // namespace quadsmc

@@ -1,5 +1,5 @@
 #pragma once
-/// @file External disturbances on the six axes (SPEC §10).
+/// @file External disturbances on the six axes (docs/model.md §10).
 
 #include <limits>
 #include <string>
@@ -16,7 +16,7 @@ enum class DisturbanceShape {
 
 /// One additive term on one axis, active for start_time <= t < end_time.
 /// Units: m/s^2 (x, y, z) and rad/s^2 (attitude) in acceleration mode; N and N m in
-/// generalized-force mode (ModelOptions::disturbance_mode, SPEC §13 item 15).
+/// generalized-force mode (ModelOptions::disturbance_mode, docs/model.md §13 item 15).
 struct DisturbanceComponent {
   Axis axis = kX;
   DisturbanceShape shape = DisturbanceShape::kSinusoid;
@@ -25,13 +25,15 @@ struct DisturbanceComponent {
   double phase = 0.0;                                         ///< [rad], sinusoid only
   double start_time = 0.0;                                    ///< [s]
   double end_time = std::numeric_limits<double>::infinity();  ///< [s]
-  /// false: gated, sin(w t + phase) H(t - t0) (default, SPEC §10); true: sin(w (t - t0) + phase).
+  /// false: gated, sin(w t + phase) H(t - t0) (default, docs/model.md §10); true: sin(w (t - t0) +
+  /// phase).
   bool time_shifted = false;
 };
 
 struct DisturbanceSpec {
   std::vector<DisturbanceComponent> components;
-  double scale = 1.0;  ///< multiplies every component (SPEC §13 item 17: user sign or scale)
+  double scale =
+      1.0;  ///< multiplies every component (docs/model.md §13 item 17: user sign or scale)
 
   /// d(t) on the six axes. Pure, no allocation.
   Vec6 Evaluate(double t) const;
@@ -41,7 +43,7 @@ struct DisturbanceSpec {
   void Validate() const;
 };
 
-/// DisturbanceSpec::Evaluate for the step loop (issue 6): built once per run (allocates), then
+/// DisturbanceSpec::Evaluate for the step loop: built once per run (allocates), then
 /// Evaluate returns the same d(t) bit for bit with each distinct sinusoid (same frequency, phase
 /// and time origin, e.g. the paper's three translational and three rotational terms) computed once
 /// per instant. The start and end times cut the time axis into segments on which the set of
@@ -78,7 +80,7 @@ class DisturbanceEvaluator {
   Vec6 zero_ = Vec6::Zero();  // Vec6::Zero() * scale: d(t) when no term is active
 };
 
-/// SPEC §10: 0.5 sin(0.5 t) on x, y, z and 0.25 cos(pi t) on roll, pitch, yaw, on at 30 s.
+/// docs/model.md §10: 0.5 sin(0.5 t) on x, y, z and 0.25 cos(pi t) on roll, pitch, yaw, on at 30 s.
 DisturbanceSpec PaperDisturbance(bool time_shifted = false, double onset = 30.0);
 
 }  // namespace quadsmc

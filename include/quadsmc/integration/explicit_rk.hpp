@@ -1,5 +1,5 @@
 #pragma once
-/// @file Fixed-step explicit Runge-Kutta integrators (SPEC §11, §13 item 21).
+/// @file Fixed-step explicit Runge-Kutta integrators (docs/model.md §11, §13 item 21).
 ///
 /// One stepping routine serves every method; each method is a small `final` tableau type whose
 /// comment gives its Butcher tableau and order (Drake habit). The stages are unrolled at compile
@@ -28,7 +28,7 @@ struct ExplicitEulerTableau final {
   static constexpr std::array<double, 1> b = {1.0};
 };
 
-/// Bogacki-Shampine 3(2) used at a fixed step, Simulink's ode3, order 3 (SPEC §11).
+/// Bogacki-Shampine 3(2) used at a fixed step, Simulink's ode3, order 3 (docs/model.md §11).
 ///     0 |
 ///   1/2 | 1/2
 ///   3/4 | 0    3/4

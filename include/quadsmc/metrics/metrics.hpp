@@ -88,7 +88,7 @@ class MetricsAccumulator {
   Metrics Finish() const;
 
  private:
-  // Per-window sums as arrays over the axes and inputs (issue 6: each sample's |e|, |e| h,
+  // Per-window sums as arrays over the axes and inputs (each sample's |e|, |e| h,
   // t |e| h, e^2 and u^2 h are computed once and added to every window that contains it).
   struct WindowState {
     WindowMetrics m;

@@ -1,11 +1,10 @@
 #pragma once
 /// @file The paper's six-degree-of-freedom Euler-rate model, Eq. 1 (docs/model.md §2).
 
+#include <Eigen/Core>
 #include <array>
 #include <cmath>
 #include <string_view>
-
-#include <Eigen/Core>
 
 #include "quadsmc/common/types.hpp"
 #include "quadsmc/model/euler_rate_coefficients.hpp"
@@ -24,9 +23,10 @@ namespace quadsmc {
 /// u = (u1, u2, u3, u4), omega the signed rotor-speed sum, d the disturbance (§10). Any
 /// containers indexable by [i] with elements of T. Pure, no allocation.
 template <class T, class X, class U, class D, class XDot>
-[[gnu::always_inline]] inline void EulerRateRightHandSide(const EulerRateCoefficients& k, const X& x,
-                                   const EulerTrigT<T>& trig, const U& u, const T& omega,
-                                   const D& d, XDot& xdot) {
+[[gnu::always_inline]] inline void EulerRateRightHandSide(const EulerRateCoefficients& k,
+                                                          const X& x, const EulerTrigT<T>& trig,
+                                                          const U& u, const T& omega, const D& d,
+                                                          XDot& xdot) {
   const T vx = x[6], vy = x[7], vz = x[8];
   const T p = x[9], q = x[10], r = x[11];
   const T sf = trig.sin_phi, cf = trig.cos_phi;

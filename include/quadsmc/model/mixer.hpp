@@ -1,5 +1,5 @@
 #pragma once
-/// @file The mixer of Eq. 2 (SPEC §3): rotor speeds squared <-> inputs u1..u4.
+/// @file The mixer of Eq. 2 (docs/model.md §3): rotor speeds squared <-> inputs u1..u4.
 
 #include "quadsmc/common/types.hpp"
 #include "quadsmc/model/model_options.hpp"
@@ -15,11 +15,12 @@ class Mixer {
 
   /// u = M w^2 (forward map; w^2 = squared rotor speeds [rad^2/s^2]).
   Vec4 InputsFromSquaredSpeeds(const Vec4& omega_sq) const { return matrix_ * omega_sq; }
-  /// w^2 = M^-1 u, each clamped at 0 when the option asks (SPEC §3); may be negative otherwise.
+  /// w^2 = M^-1 u, each clamped at 0 when the option asks (docs/model.md §3); may be negative
+  /// otherwise.
   Vec4 SquaredSpeedsFromInputs(const Vec4& u) const;
   /// Rotor speeds [rad/s]: sqrt of the clamped squares (negative squares give 0 speed).
   Vec4 RotorSpeedsFromInputs(const Vec4& u) const;
-  /// The signed sum omega = sum_i spin_i w_i (SPEC §2: -w1 + w2 - w3 + w4 by default).
+  /// The signed sum omega = sum_i spin_i w_i (docs/model.md §2: -w1 + w2 - w3 + w4 by default).
   double SignedSpeedSum(const Vec4& rotor_speeds) const { return spin_.dot(rotor_speeds); }
 
   const Mat4& matrix() const { return matrix_; }

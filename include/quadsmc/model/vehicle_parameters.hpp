@@ -1,5 +1,5 @@
 #pragma once
-/// @file Physical parameters of the vehicle (SPEC §9, Table 1) and their presets.
+/// @file Physical parameters of the vehicle (docs/model.md §9, Table 1) and their presets.
 
 #include <optional>
 #include <string>
@@ -10,7 +10,7 @@
 
 namespace quadsmc {
 
-/// Rigid-body and rotor parameters, SI units. Validated once, then const (STYLE.md habit 1).
+/// Rigid-body and rotor parameters, SI units. Validated once, then const.
 struct VehicleParameters {
   double gravity = 9.800;            ///< g [m/s^2]
   double arm_length = 0.0625;        ///< l [m], rotor centre to body centre
@@ -20,9 +20,9 @@ struct VehicleParameters {
   double inertia_z = 0.1000e-3;      ///< I_z [kg m^2]
   double rotor_inertia = 0.0988e-3;  ///< J_r [kg m^2]
   /// r_1..r_6: translational drag [N s/m] for x, y, z and rotational drag for roll, pitch, yaw
-  /// (SPEC §2; the paper's k_i in Eq. 8 are these, SPEC §6 item 2).
+  /// (docs/model.md §2; the paper's k_i in Eq. 8 are these, docs/model.md §6 item 2).
   AxisArray drag = {0.0106, 0.0106, 0.0106, 0.0106, 0.0106, 0.0106};
-  double thrust_coefficient = 0.0110;     ///< b [N s^2], u = b * omega^2 (SPEC §3)
+  double thrust_coefficient = 0.0110;     ///< b [N s^2], u = b * omega^2 (docs/model.md §3)
   double torque_coefficient = 0.0569e-3;  ///< a [N m s^2], yaw reaction torque coefficient
 
   /// Throws ValidationError naming the field when a value is out of its domain:
@@ -31,9 +31,9 @@ struct VehicleParameters {
   void Validate(std::string_view prefix = "vehicle") const;
 };
 
-/// Table 1 exactly as printed in the paper (the default preset, SPEC §9).
+/// Table 1 exactly as printed in the paper (the default preset, docs/model.md §9).
 VehicleParameters PaperTable1Parameters();
-/// The MathWorks Parrot Mambo (Simulink) parameters, for comparison only (SPEC §9).
+/// The MathWorks Parrot Mambo (Simulink) parameters, for comparison only (docs/model.md §9).
 VehicleParameters SimulinkMamboParameters();
 
 /// Preset names accepted by VehicleParametersPreset: "paper", "simulink-mambo".

@@ -18,7 +18,8 @@ using quadsmc::EnumFromName;
 using quadsmc::EnumName;
 using quadsmc::EnumTable;
 
-/// What an enum is called in `quadsmc list` and in messages ("model.gravity (SPEC §13 item 1)").
+/// What an enum is called in `quadsmc list` and in messages ("model.gravity (docs/model.md §13 item
+/// 1)").
 template <class E>
 std::string_view EnumTitle();
 
@@ -45,7 +46,7 @@ QUADSMC_SCENARIO_DECLARE_ENUM_TITLE(RunStatus)
 QUADSMC_SCENARIO_DECLARE_ENUM_TITLE(DivergenceReason)
 #undef QUADSMC_SCENARIO_DECLARE_ENUM_TITLE
 
-/// Disturbance presets of the scenario format: "paper" (SPEC §10) and "none".
+/// Disturbance presets of the scenario format: "paper" (docs/model.md §10) and "none".
 inline constexpr std::string_view kDisturbancePresetPaper = "paper";
 inline constexpr std::string_view kDisturbancePresetNone = "none";
 

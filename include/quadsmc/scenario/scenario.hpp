@@ -55,11 +55,11 @@ struct OutputOptions {
 
 /// How the disturbance was described; SimulationConfig::disturbance is built from it.
 struct DisturbanceSource {
-  std::string preset = "paper";  ///< "paper" (SPEC §10) or "none"
+  std::string preset = "paper";  ///< "paper" (docs/model.md §10) or "none"
   double onset = 30.0;           ///< [s], paper preset: the gate (or shift) time
   bool time_shifted = false;     ///< paper preset: sin(w (t - onset)) instead of gating
-  double scale = 1.0;            ///< multiplies every component (SPEC §13 item 17)
-  /// Components appended to the preset's (step gusts, extra x/y steps of SPEC §10...).
+  double scale = 1.0;            ///< multiplies every component (docs/model.md §13 item 17)
+  /// Components appended to the preset's (step gusts, extra x/y steps of docs/model.md §10...).
   std::vector<DisturbanceComponent> components;
 };
 
@@ -125,14 +125,15 @@ void ApplyOverrideAssignment(toml::table& table, std::string_view assignment);
 toml::table ScenarioToTable(const Scenario& scenario);
 std::string ScenarioToToml(const Scenario& scenario);
 
-/// One SPEC §13 option in force, for the manifest ("model.gravity" -> "z-up").
+/// One docs/model.md §13 option in force, for the manifest ("model.gravity" -> "z-up").
 struct OptionEntry {
   std::string key;
   std::variant<std::string, double, bool> value;
-  int spec_item = 0;  ///< SPEC §13 row number
+  int spec_item = 0;  ///< docs/model.md §13 row number
 };
 
-/// Every SPEC §13 option in force, model-wide and per controller ("controllers.<name>.<key>").
+/// Every docs/model.md §13 option in force, model-wide and per controller
+/// ("controllers.<name>.<key>").
 std::vector<OptionEntry> SpecOptions(const Scenario& scenario);
 
 /// "did you mean" helper: the candidate nearest to `word` by edit distance, or "" when none is

@@ -10,13 +10,12 @@
 /// both. The other stages of the sampled timing need no measurement: the plant evaluates what its
 /// right-hand side needs itself.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
-
-#include <Eigen/Core>
 
 #include "quadsmc/control/desired_attitude.hpp"
 #include "quadsmc/disturbance/disturbance.hpp"
@@ -104,14 +103,15 @@ class ClosedLoop {
   }
 
   bool finished() const { return prepared_ && finished_; }
-  double time() const { return row_.t; }                  ///< t of the last recorded instant
-  const LogRow& last_row() const { return row_; }         ///< the last recorded instant
-  const RunResult& result() const { return result_; }    ///< the result so far (no metrics)
+  double time() const { return row_.t; }               ///< t of the last recorded instant
+  const LogRow& last_row() const { return row_; }      ///< the last recorded instant
+  const RunResult& result() const { return result_; }  ///< the result so far (no metrics)
   const Divergence& divergence() const { return divergence_; }
   /// The plant's state at time().
   State state() const {
-    return cfg_.timing == ControllerTiming::kSampled ? x_
-                                                     : State(xa_.template head<Plant::kStateSize>());
+    return cfg_.timing == ControllerTiming::kSampled
+               ? x_
+               : State(xa_.template head<Plant::kStateSize>());
   }
   VehicleMeasurement measurement() const { return m_; }  ///< what the controller saw last
   const SimulationConfig& config() const { return cfg_; }
@@ -283,7 +283,7 @@ class ClosedLoop {
   std::optional<MetricsAccumulator> metrics_;
   RunResult result_;
   Divergence divergence_;
-  State x_ = State::Zero();          // x_k (sampled timing)
+  State x_ = State::Zero();           // x_k (sampled timing)
   Augmented xa_ = Augmented::Zero();  // (x_k, z_k) (continuous timing)
   VehicleMeasurement m_;              // of x_k
   Output out_{};                      // the held output (sampled) or the major step's

@@ -29,29 +29,30 @@ namespace quadsmc {
 ///  - Optionally `PostStep(x)`, run after every integration step (e.g. to renormalise a
 ///    quaternion): see HasPostStep.
 template <class P>
-concept PlantModel =
-    requires(const P& plant, const typename P::State& x, typename P::State& xdot,
-             const typename P::Input& input, const Vec4& u, const Vec6& d,
-             const VehicleMeasurement& m, const InitialCondition& initial,
-             const DivergenceLimits& limits, LogRow& row) {
-      { P::kName } -> std::convertible_to<std::string_view>;
-      { P::kHelp } -> std::convertible_to<std::string_view>;
-      { P::kStateSize } -> std::convertible_to<int>;
-      requires P::State::RowsAtCompileTime == P::kStateSize;
-      { std::span<const std::string_view>(P::kLogColumns) };
-      requires P::kLogColumns.size() <= kMaxPlantLogColumns;
-      { plant.StateFrom(initial) } -> std::same_as<typename P::State>;
-      { plant.Measure(x) } -> std::same_as<VehicleMeasurement>;
-      { plant.PrepareInput(u) } -> std::same_as<typename P::Input>;
-      plant.Derivative(x, input, d, xdot);
-      plant.Derivative(x, m, input, d, xdot);
-      { plant.Check(x, limits) } -> std::same_as<Divergence>;
-      plant.LogTo(x, input, row);
-    };
+concept PlantModel = requires(const P& plant, const typename P::State& x, typename P::State& xdot,
+                              const typename P::Input& input, const Vec4& u, const Vec6& d,
+                              const VehicleMeasurement& m, const InitialCondition& initial,
+                              const DivergenceLimits& limits, LogRow& row) {
+  { P::kName } -> std::convertible_to<std::string_view>;
+  { P::kHelp } -> std::convertible_to<std::string_view>;
+  { P::kStateSize } -> std::convertible_to<int>;
+  requires P::State::RowsAtCompileTime == P::kStateSize;
+  {std::span<const std::string_view>(P::kLogColumns)};
+  requires P::kLogColumns.size() <= kMaxPlantLogColumns;
+  { plant.StateFrom(initial) } -> std::same_as<typename P::State>;
+  { plant.Measure(x) } -> std::same_as<VehicleMeasurement>;
+  { plant.PrepareInput(u) } -> std::same_as<typename P::Input>;
+  plant.Derivative(x, input, d, xdot);
+  plant.Derivative(x, m, input, d, xdot);
+  { plant.Check(x, limits) } -> std::same_as<Divergence>;
+  plant.LogTo(x, input, row);
+};
 
 /// A plant with a hook after every integration step.
 template <class P>
-concept HasPostStep = requires(const P& plant, typename P::State& x) { plant.PostStep(x); };
+concept HasPostStep = requires(const P& plant, typename P::State& x) {
+  plant.PostStep(x);
+};
 
 /// A controller: a const configuration (`Config`) and mutable state (integrators, filters).
 ///  - `Reset()`: back to its state at t = 0.
@@ -63,24 +64,24 @@ concept HasPostStep = requires(const P& plant, typename P::State& x) { plant.Pos
 ///  - `out.u` is (u1, u2, u3, u4); `LogTo(out, row)` writes the desired attitude and the
 ///    controller's own columns (kLogColumns, at most kMaxControllerLogColumns).
 template <class C>
-concept ControllerModel =
-    requires(C& controller, const C& c, double t, const VehicleMeasurement& m,
-             const ReferenceSample& ref, typename C::Output& out, const typename C::Output& cout,
-             const typename C::Integral& z, LogRow& row) {
-      typename C::Config;
-      { C::kName } -> std::convertible_to<std::string_view>;
-      { C::kHelp } -> std::convertible_to<std::string_view>;
-      { C::kIntegralStates } -> std::convertible_to<int>;
-      requires C::Integral::RowsAtCompileTime == C::kIntegralStates;
-      { std::span<const std::string_view>(C::kLogColumns) };
-      requires C::kLogColumns.size() <= kMaxControllerLogColumns;
-      { cout.u } -> std::convertible_to<const Vec4&>;
-      { cout.integral_rate } -> std::convertible_to<const typename C::Integral&>;
-      controller.Reset();
-      controller.SampledStep(t, t, m, ref, out);
-      c.Evaluate(t, m, ref, z, out);
-      controller.CommitMajorStep(t, cout);
-      C::LogTo(cout, row);
-    };
+concept ControllerModel = requires(C& controller, const C& c, double t, const VehicleMeasurement& m,
+                                   const ReferenceSample& ref, typename C::Output& out,
+                                   const typename C::Output& cout, const typename C::Integral& z,
+                                   LogRow& row) {
+  typename C::Config;
+  { C::kName } -> std::convertible_to<std::string_view>;
+  { C::kHelp } -> std::convertible_to<std::string_view>;
+  { C::kIntegralStates } -> std::convertible_to<int>;
+  requires C::Integral::RowsAtCompileTime == C::kIntegralStates;
+  {std::span<const std::string_view>(C::kLogColumns)};
+  requires C::kLogColumns.size() <= kMaxControllerLogColumns;
+  { cout.u } -> std::convertible_to<const Vec4&>;
+  { cout.integral_rate } -> std::convertible_to<const typename C::Integral&>;
+  controller.Reset();
+  controller.SampledStep(t, t, m, ref, out);
+  c.Evaluate(t, m, ref, z, out);
+  controller.CommitMajorStep(t, cout);
+  C::LogTo(cout, row);
+};
 
 }  // namespace quadsmc

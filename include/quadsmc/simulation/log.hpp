@@ -33,12 +33,12 @@ struct LogRow {
   std::array<double, 4> u{};              ///< u1..u3 [N], u4 [N m]
   std::array<double, 4> rotor_speeds{};   ///< w1..w4 [rad/s]
   std::array<double, kMaxControllerLogColumns> controller{};  ///< the controller's own columns
-  std::array<double, 6> disturbance{};  ///< d(t) as configured (docs/model.md §10)
+  std::array<double, 6> disturbance{};              ///< d(t) as configured (docs/model.md §10)
   std::array<double, kMaxPlantLogColumns> plant{};  ///< the plant's own columns
 };
 
 static_assert(sizeof(LogRow) == sizeof(double) * (1 + 3 * 7 + 6 + 4 + 4 + 6 +
-                                                 kMaxControllerLogColumns + kMaxPlantLogColumns),
+                                                  kMaxControllerLogColumns + kMaxPlantLogColumns),
               "a LogRow is doubles only, without padding");
 
 /// The columns of a run's log: the common ones, then the controller's, the disturbance's and the

@@ -56,7 +56,8 @@ inline CascadeController MakeController(std::type_identity<CascadeController>,
 /// The named presets of each controller kind (`quadsmc list`, the conformance tests).
 inline std::vector<ControllerConfig> ControllerPresets(std::type_identity<CascadeController>) {
   std::vector<ControllerConfig> presets;
-  for (const std::string& name : ControllerPresetNames()) presets.push_back(*ControllerPreset(name));
+  for (const std::string& name : ControllerPresetNames())
+    presets.push_back(*ControllerPreset(name));
   return presets;
 }
 
@@ -76,13 +77,13 @@ decltype(auto) WithKind(std::string_view what, std::string_view name, Fn&& fn, T
   using R = decltype(fn(std::type_identity<std::tuple_element_t<0, std::tuple<T...>>>{}));
   if constexpr (std::is_void_v<R>) {
     const bool found = ((T::kName == name ? (fn(std::type_identity<T>{}), true) : false) || ...);
-    if (!found) throw std::invalid_argument("unknown " + std::string(what) + " '" +
-                                            std::string(name) + "'");
+    if (!found)
+      throw std::invalid_argument("unknown " + std::string(what) + " '" + std::string(name) + "'");
   } else {
     std::optional<R> r;
     ((T::kName == name ? (r.emplace(fn(std::type_identity<T>{})), true) : false) || ...);
-    if (!r) throw std::invalid_argument("unknown " + std::string(what) + " '" +
-                                        std::string(name) + "'");
+    if (!r)
+      throw std::invalid_argument("unknown " + std::string(what) + " '" + std::string(name) + "'");
     return std::move(*r);
   }
 }

@@ -37,8 +37,8 @@ class Simulation {
   RunResult Run();
 
   bool finished() const;
-  double time() const;                   ///< t of the last recorded instant [s]
-  const LogRow& last_row() const;        ///< the last recorded instant
+  double time() const;                     ///< t of the last recorded instant [s]
+  const LogRow& last_row() const;          ///< the last recorded instant
   VehicleMeasurement measurement() const;  ///< what the controller saw at time()
   std::span<const double> state() const;   ///< the plant's state at time() (plant's layout)
   const LogLayout& layout() const;         ///< the log's columns

@@ -1,16 +1,18 @@
 #pragma once
 /// @file Strict Lyapunov certificate of the super-twisting reduced system for frozen gains
-/// (SPEC §8 Eq. 13-20, §13 item 28; Moreno and Osorio, IEEE CDC 2008 and IEEE TAC 57(4), 2012).
+/// (docs/model.md §8 Eq. 13-20, §13 item 28; Moreno and Osorio, IEEE CDC 2008 and IEEE TAC 57(4),
+/// 2012).
 ///
-/// Reduced system (SPEC §8 Eq. 12 with the k3 restored):
+/// Reduced system (docs/model.md §8 Eq. 12 with the k3 restored):
 ///   x1' = -a |x1|^{1/2} sgn(x1) + x2,   x2' = -b sgn(x1),
 /// with a = k1 + k2 mu1 and b = k3 mu2 frozen. With xi = (|x1|^{1/2} sgn x1, x2):
 ///   xi' = |xi1|^{-1} A xi,   A = [[-a/2, 1/2], [-b, 0]],
 ///   V = xi^T P xi,           A^T P + P A = -Q,   V' = -|xi1|^{-1} xi^T Q xi,
 ///   V' <= -sigma V^{1/2},    sigma = lambda_min^{1/2}(P) lambda_min(Q) / lambda_max(P),
 ///   T(x0) = 2 V^{1/2}(x0) / sigma.
-/// The bound is a nominal, conservative estimate (SPEC §8 item 7). It holds for the reduced system
-/// with constant gains; it is not a proof for ASOSMC, whose gains vary with s (SPEC §8 items 1-3).
+/// The bound is a nominal, conservative estimate (docs/model.md §8 item 7). It holds for the
+/// reduced system with constant gains; it is not a proof for ASOSMC, whose gains vary with s
+/// (docs/model.md §8 items 1-3).
 
 #include <Eigen/Core>
 #include <array>
@@ -24,24 +26,24 @@ namespace quadsmc::stability {
 using Mat2 = Eigen::Matrix2d;
 using Vec2 = Eigen::Vector2d;
 
-/// Frozen gains of the reduced system (SPEC §8 Eq. 15): a multiplies |x1|^{1/2} sgn(x1) in x1',
-/// b multiplies sgn(x1) in x2'. Units: a [s^{1/2}/T], b [s/T^2] in the units of the sliding
-/// variable s (acceleration units inside the brackets of Eq. 8, SPEC §9).
+/// Frozen gains of the reduced system (docs/model.md §8 Eq. 15): a multiplies |x1|^{1/2} sgn(x1) in
+/// x1', b multiplies sgn(x1) in x2'. Units: a [s^{1/2}/T], b [s/T^2] in the units of the sliding
+/// variable s (acceleration units inside the brackets of Eq. 8, docs/model.md §9).
 struct FrozenGains {
   double a = 0.0;  ///< k1 + k2 mu1 (SOSMC: alpha)
   double b = 0.0;  ///< k3 mu2 (SOSMC: gamma)
 };
 
-/// A = [[-a/2, 1/2], [-b, 0]] (SPEC §8 Eq. 15).
+/// A = [[-a/2, 1/2], [-b, 0]] (docs/model.md §8 Eq. 15).
 Mat2 ReducedSystemMatrix(const FrozenGains& g);
-/// P = [[2b + a^2/2, -a/2], [-a/2, 1]] (SPEC §8 Eq. 16, the Moreno-Osorio matrix).
+/// P = [[2b + a^2/2, -a/2], [-a/2, 1]] (docs/model.md §8 Eq. 16, the Moreno-Osorio matrix).
 Mat2 ClosedFormP(const FrozenGains& g);
-/// Q = (a/2) [[2b + a^2, -a], [-a, 1]] (SPEC §8 Eq. 17-19), so that A^T P + P A = -Q.
+/// Q = (a/2) [[2b + a^2, -a], [-a, 1]] (docs/model.md §8 Eq. 17-19), so that A^T P + P A = -Q.
 Mat2 ClosedFormQ(const FrozenGains& g);
 
-/// xi = (|x1|^{1/2} sgn x1, x2) (SPEC §8 Eq. 13).
+/// xi = (|x1|^{1/2} sgn x1, x2) (docs/model.md §8 Eq. 13).
 Vec2 LyapunovCoordinates(const Vec2& x);
-/// V(x) = xi^T P xi (SPEC §8 Eq. 13).
+/// V(x) = xi^T P xi (docs/model.md §8 Eq. 13).
 double LyapunovValue(const Mat2& p, const Vec2& x);
 
 /// Numerical solution of the algebraic Lyapunov equation A^T P + P A = -Q.
@@ -87,7 +89,7 @@ std::string_view CertificateFailureName(CertificateFailure f);
 /// One plain sentence for the failure ("integral gain b = 0: A has an eigenvalue 0 ...").
 std::string CertificateFailureText(CertificateFailure f);
 
-/// Everything SPEC §8 derives for one pair of frozen gains and one initial state.
+/// Everything docs/model.md §8 derives for one pair of frozen gains and one initial state.
 struct FrozenGainAnalysis {
   FrozenGains gains;
   Vec2 x0 = Vec2::Zero();      ///< (x1(0), x2(0)) = (s0, integral state)
@@ -115,8 +117,8 @@ struct FrozenGainAnalysis {
   std::string Describe() const;
 };
 
-/// SPEC §8 for frozen gains: A, closed-form P and Q, the numerical ALE solution compared with
-/// them, eig(A), Hurwitz test, definiteness of P and Q, lambda_min/max, sigma, V(x0), T(x0).
+/// docs/model.md §8 for frozen gains: A, closed-form P and Q, the numerical ALE solution compared
+/// with them, eig(A), Hurwitz test, definiteness of P and Q, lambda_min/max, sigma, V(x0), T(x0).
 /// Never throws: invalid gains yield a failure status.
 FrozenGainAnalysis AnalyzeFrozenGains(const FrozenGains& g, const Vec2& x0);
 

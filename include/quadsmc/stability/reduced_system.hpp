@@ -1,10 +1,10 @@
 #pragma once
 /// @file Numerical check of the finite-time bound: the reduced two-state system integrated from
-/// x0 with a fixed small step, and the time after which it stays at the origin (SPEC §8).
+/// x0 with a fixed small step, and the time after which it stays at the origin (docs/model.md §8).
 ///
 /// Models (x1 = s, x2 = integral state plus disturbance, rho = d'):
-///   frozen STA (SPEC §8 Eq. 12):  x1' = -a |x1|^{1/2} sgn x1 + x2,  x2' = -b sgn x1 + rho(t);
-///   ASOSMC reaching law (Eq. 11): x1' = -alpha |x1|^{1/2} sgn x1 - beta mu1(x1) x1 + x2,
+///   frozen STA (docs/model.md §8 Eq. 12):  x1' = -a |x1|^{1/2} sgn x1 + x2,  x2' = -b sgn x1 +
+///   rho(t); ASOSMC reaching law (Eq. 11): x1' = -alpha |x1|^{1/2} sgn x1 - beta mu1(x1) x1 + x2,
 ///                                 x2' = -gamma mu2(x1) sgn x1 + rho(t).
 /// The right-hand side is discontinuous at x1 = 0: a fixed-step explicit method chatters there
 /// with |x2| of the order b h, so the convergence band has a floor proportional to h.

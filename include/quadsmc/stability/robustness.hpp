@@ -1,9 +1,10 @@
 #pragma once
 /// @file Robustness of the super-twisting algorithm (STA) to a perturbation with a bounded
-/// derivative, and that bound computed from a scenario's disturbance (SPEC §8 item 3, §10).
+/// derivative, and that bound computed from a scenario's disturbance (docs/model.md §8 item 3,
+/// §10).
 ///
-/// With the disturbance d(t) of one channel, s' = R + d (acceleration mode, SPEC §10) and the
-/// integral state z of the reaching law, x2 = z + d obeys
+/// With the disturbance d(t) of one channel, s' = R + d (acceleration mode, docs/model.md §10) and
+/// the integral state z of the reaching law, x2 = z + d obeys
 ///   x1' = -k1 |x1|^{1/2} sgn(x1) + x2,   x2' = -k2 sgn(x1) + rho(t),   rho = d',  |rho| <= L,
 /// the perturbed STA of Moreno and Osorio with rho1 = 0 and |rho2| <= delta2 = L.
 
@@ -37,7 +38,7 @@ struct DisturbanceJump {
 };
 
 /// The derivative bound of one channel's disturbance, in the units of s' (acceleration units,
-/// SPEC §9): generalized-force disturbances are divided by the nominal m or I.
+/// docs/model.md §9): generalized-force disturbances are divided by the nominal m or I.
 struct ChannelDerivativeBound {
   Axis axis = kX;
   bool active = false;     ///< some non-zero component acts on this axis before the horizon
@@ -52,7 +53,7 @@ struct ChannelDerivativeBound {
 
 /// L and the jumps of axis `axis` over [0, horizon) from the scenario's disturbance definition:
 /// a sinusoid A sin(w t + phi) has |d'| <= |A| w; a step has an unbounded derivative at its edges;
-/// a gated sinusoid jumps at its start by A sin(w t0 + phi) (SPEC §10 default gating).
+/// a gated sinusoid jumps at its start by A sin(w t0 + phi) (docs/model.md §10 default gating).
 ChannelDerivativeBound DisturbanceDerivativeBound(const DisturbanceSpec& disturbance, Axis axis,
                                                   DisturbanceMode mode,
                                                   const VehicleParameters& nominal, double horizon);
@@ -78,7 +79,7 @@ struct SuperTwistingRobustness {
 ///   k1 > 2 delta1,   k2 > k1 (5 delta1 k1 + 6 delta2 + 4 (delta1 + delta2 / k1)^2)
 ///                             / (2 (k1 - 2 delta1)).
 /// With delta1 = 0 the second reads k2 > 3 L + 2 L^2 / k1^2. k1 = a and k2 = b are the frozen
-/// gains (SPEC §13 item 28), so for ASOSMC this is evaluated at frozen mu1, mu2 only.
+/// gains (docs/model.md §13 item 28), so for ASOSMC this is evaluated at frozen mu1, mu2 only.
 SuperTwistingRobustness CheckSuperTwistingRobustness(const FrozenGains& g, double lipschitz,
                                                      double delta1 = 0.0);
 

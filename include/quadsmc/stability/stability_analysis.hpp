@@ -1,6 +1,6 @@
 #pragma once
 /// @file Per-channel stability analysis of a scenario's super-twisting-type controllers
-/// (SPEC §8, §13 item 28; issue 5): frozen-gain Lyapunov certificates at the scenario's initial
+/// (docs/model.md §8, §13 item 28): frozen-gain Lyapunov certificates at the scenario's initial
 /// sliding value, at |s| -> 0 and at |s| -> infinity, the STA robustness conditions for the
 /// scenario's disturbance, and the bound checked against simulation (reduced system and the full
 /// closed loop).
@@ -36,9 +36,9 @@ struct ChannelGains {
   FrozenGains gains;
 };
 
-/// SPEC §13 item 28: which reduced system the ASOSMC certificate is for.
+/// docs/model.md §13 item 28: which reduced system the ASOSMC certificate is for.
 enum class ReducedSystemForm {
-  kSpec,          ///< b = k3 mu2 (SPEC §8: the k3 missing from the printed Eq. 12 is a typo)
+  kSpec,  ///< b = k3 mu2 (docs/model.md §8: the k3 missing from the printed Eq. 12 is a typo)
   kPaperLiteral,  ///< b = mu2, Eq. 12 as printed (the integral gain gamma dropped)
 };
 /// "spec" or "paper-literal": the spelling of the report and of `quadsmc stability --reduced-form`.
@@ -46,8 +46,8 @@ std::string_view ReducedSystemFormName(ReducedSystemForm f);
 
 /// SOSMC: a = alpha (K21), b = gamma (K22), mu1 = mu2 = 1. ASOSMC: a = alpha + beta mu1,
 /// b = gamma mu2 (or mu2 with kPaperLiteral) with the controller's mu forms, shape and epsilon
-/// (SPEC §8 Eq. 15, §13 item 28). `s` is used for kInitial, kStep and kGiven; the limits use the
-/// kernel values 1 and 0.
+/// (docs/model.md §8 Eq. 15, §13 item 28). `s` is used for kInitial, kStep and kGiven; the limits
+/// use the kernel values 1 and 0.
 ChannelGains FrozenChannelGains(const ControllerConfig& controller, Axis axis, FreezePoint point,
                                 double s = 0.0, ReducedSystemForm form = ReducedSystemForm::kSpec);
 
@@ -56,7 +56,7 @@ struct FrozenPointReport {
   FreezePoint point = FreezePoint::kInitial;
   double s = 0.0;  ///< where mu is evaluated (+-inf or 0 for the limits)
   ChannelGains gains;
-  FrozenGainAnalysis lyapunov;         ///< SPEC §8 at x0
+  FrozenGainAnalysis lyapunov;         ///< docs/model.md §8 at x0
   SuperTwistingRobustness robustness;  ///< Moreno-Osorio with the channel's L
   /// Reduced system, no perturbation, from x0; run for at most T(x0) (1 + dwell_factor) +
   /// min_dwell when certified (enough to see an entry at T dwell), else the horizon.
@@ -64,7 +64,8 @@ struct FrozenPointReport {
   /// With rho = d' of the channel's disturbance (when L > 0), over the full horizon.
   std::optional<ConvergenceMeasurement> reduced_perturbed;
   /// ASOSMC only, at the points whose x0 differs (kInitial, kStep, kGiven): the reaching law
-  /// Eq. 11 itself, with state-dependent mu1(s), mu2(s), from the same x0 (SPEC §8 item 1).
+  /// Eq. 11 itself, with state-dependent mu1(s), mu2(s), from the same x0 (docs/model.md §8 item
+  /// 1).
   std::optional<ConvergenceMeasurement> reaching_law;
   std::optional<ConvergenceMeasurement> reaching_law_perturbed;
 };
@@ -84,7 +85,8 @@ struct ReachingMeasurement {
   /// |s_i| is outside the band at the end of the window.
   std::optional<double> reached_at;
   std::optional<double> elapsed;  ///< reached_at - start_time [s]
-  /// SPEC §8 at gains frozen at s_start, x0 = (s_start, z_start): the bound beside the measurement.
+  /// docs/model.md §8 at gains frozen at s_start, x0 = (s_start, z_start): the bound beside the
+  /// measurement.
   FrozenGainAnalysis bound;
 };
 
@@ -92,8 +94,8 @@ struct ChannelReport {
   Axis axis = kX;
   double s0 = 0.0;  ///< s_i(0) seen by the controller (InitialSlidingValues)
   ChannelDerivativeBound disturbance;
-  /// s0, |s|->0, |s|->inf, all from x0 = (s0, 0) (SPEC §11: integral states start at 0), and
-  /// for z of the paper trajectory the step point from x0 = (-c H, 0).
+  /// s0, |s|->0, |s|->inf, all from x0 = (s0, 0) (docs/model.md §11: integral states start at 0),
+  /// and for z of the paper trajectory the step point from x0 = (-c H, 0).
   std::vector<FrozenPointReport> points;
   std::optional<ReachingMeasurement> closed_loop;
 };
@@ -105,7 +107,8 @@ struct ControllerReport {
   std::string not_applicable_reason;      ///< CSMC: "not a super-twisting law ..."
   std::vector<ChannelReport> channels;    ///< six, in Axis order, when applicable
   std::optional<std::string> run_status;  ///< RunResult::Describe() of the closed-loop run
-  std::vector<std::string> statements;  ///< where the analysis does not apply (SPEC §8 items 1-3)
+  std::vector<std::string>
+      statements;  ///< where the analysis does not apply (docs/model.md §8 items 1-3)
 };
 
 struct StabilityOptions {
@@ -113,7 +116,7 @@ struct StabilityOptions {
   bool run_closed_loop = true;       ///< Simulate each controller and measure reaching times
   double reaching_tolerance = 1e-2;  ///< |s_i| band of the closed-loop reaching time [s-units]
   double delta1 = 0.0;               ///< Moreno-Osorio |rho1| <= delta1 |x1|^{1/2} (0: none)
-  ReducedSystemForm reduced_form = ReducedSystemForm::kSpec;  ///< SPEC §13 item 28
+  ReducedSystemForm reduced_form = ReducedSystemForm::kSpec;  ///< docs/model.md §13 item 28
 
   /// Throws ValidationError naming "stability.<field>".
   void Validate() const;
@@ -130,13 +133,14 @@ struct StabilityReport {
 /// s = c e(0) + e'(0) from the initial condition and SampleReference(t = 0). Attitude channels:
 /// the desired roll and pitch come from Eq. 4 with the position controller's u_x, u_y, u_z at
 /// t = 0 (not 0 in general), psi_d from the reference; their derivatives are 0 at t = 0 by the
-/// backward-difference convention (initial output 0, SPEC §6 item 8).
+/// backward-difference convention (initial output 0, docs/model.md §6 item 8).
 std::array<double, kNumAxes> InitialSlidingValues(const SimulationConfig& sim,
                                                   const ControllerConfig& controller);
 
 /// The frozen-point analysis of one channel at a given s (mu frozen there) from x0, with the
 /// channel's perturbation terms (may be empty) and Lipschitz bound. The building block of
-/// AnalyzeStability, public so that any s0 (e.g. SPEC §8 item 7's z after the step) can be used.
+/// AnalyzeStability, public so that any s0 (e.g. docs/model.md §8 item 7's z after the step) can be
+/// used.
 FrozenPointReport AnalyzeFrozenPoint(const ControllerConfig& controller, Axis axis,
                                      FreezePoint point, double s, const Vec2& x0,
                                      const ChannelDerivativeBound& disturbance,
@@ -145,8 +149,8 @@ FrozenPointReport AnalyzeFrozenPoint(const ControllerConfig& controller, Axis ax
 /// Span of the window's end over which ReachingMeasurement::residual is taken [s].
 inline constexpr double kResidualSpan = 5.0;
 
-/// The closed-loop reaching time of each channel from a run's log (SPEC §8 beside simulation).
-/// Uses options.reaching_tolerance and options.reduced_form.
+/// The closed-loop reaching time of each channel from a run's log (docs/model.md §8 beside
+/// simulation). Uses options.reaching_tolerance and options.reduced_form.
 std::array<ReachingMeasurement, kNumAxes> MeasureReachingTimes(const RunResult& run,
                                                                const SimulationConfig& sim,
                                                                const ControllerConfig& controller,

@@ -5,7 +5,7 @@
 /// makes sample k depend on how many draws came before it. Here every random number is a pure
 /// function of (key, stream, counter): the counter-th output of a SplitMix64 sequence whose state
 /// starts at a key mixed from the seed and the stream. Sample k of a sweep therefore draws the
-/// same values whatever the order, the thread count or the shard (STYLE.md habit 11).
+/// same values whatever the order, the thread count or the shard.
 
 #include <cstddef>
 #include <cstdint>

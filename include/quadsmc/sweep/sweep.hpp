@@ -1,6 +1,6 @@
 #pragma once
 /// @file Monte Carlo sweeps: plan, per-sample runs, the thread pool, the crash-safe journal,
-/// shards and their merge (issue 7; docs/sweeps.md).
+/// shards and their merge (docs/sweeps.md).
 ///
 /// Determinism: sample k is a pure function of the scenario file and k (spec.hpp), results are
 /// combined in sample order, and every number is written in shortest round-trip form, so the

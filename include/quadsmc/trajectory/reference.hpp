@@ -1,5 +1,5 @@
 #pragma once
-/// @file Reference trajectories with analytic first and second derivatives (SPEC §11).
+/// @file Reference trajectories with analytic first and second derivatives (docs/model.md §11).
 
 #include <string>
 #include <variant>
@@ -17,13 +17,13 @@ struct ReferenceSample {
   double yaw = 0.0, yaw_rate = 0.0, yaw_acceleration = 0.0;  ///< psi_d [rad] and derivatives
 };
 
-/// The paper's trajectory (SPEC §11): x = A sin(w t), y = A cos(w t), z = H * step(t - t_s),
-/// yaw 0. The step's impulse is ignored: z_d' = z_d'' = 0.
+/// The paper's trajectory (docs/model.md §11): x = A sin(w t), y = A cos(w t), z = H * step(t -
+/// t_s), yaw 0. The step's impulse is ignored: z_d' = z_d'' = 0.
 struct PaperTrajectory {
   double amplitude = 2.0;          ///< A [m]
-  double angular_frequency = 1.0;  ///< w [rad/s] (SPEC §13 item 18)
+  double angular_frequency = 1.0;  ///< w [rad/s] (docs/model.md §13 item 18)
   double step_height = 1.5;        ///< H [m]
-  double step_time = 1.0;          ///< t_s [s] (SPEC §13 item 19)
+  double step_time = 1.0;          ///< t_s [s] (docs/model.md §13 item 19)
   double yaw = 0.0;                ///< psi_d [rad]
 };
 
