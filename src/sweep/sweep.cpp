@@ -226,8 +226,11 @@ SweepPlan PlanSweep(std::string_view text, std::string_view source,
   const std::string effective_text = scenario::ScenarioToToml(plan.base);
   plan.effective =
       scenario::ParseScenarioText(effective_text, plan.source + " (effective scenario)");
-  if (!plan.effective.contains("plant"))
-    plan.effective.insert("plant", *plan.effective.get("vehicle")->as_table());
+  // [plant] holds the vehicle keys only where the plant differs from [vehicle]; else it takes
+  // them from [vehicle] (the same values the loader gives it).
+  toml::table& plant = *plan.effective.emplace<toml::table>("plant").first->second.as_table();
+  for (const auto& [key, value] : *plan.effective.get("vehicle")->as_table())
+    if (!plant.contains(key.str())) plant.insert(key, value);
 
   plan.layout.metrics = MetricLayout::ForSimulation(plan.base.simulation);
   plan.spec = ParseSweepSpec(sweep_table, plan.effective, source, plan.layout.metrics.names);

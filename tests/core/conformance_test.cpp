@@ -78,6 +78,16 @@ SimulationConfig HoverExperiment(const Variant& v, std::string_view plant, const
   return cfg;
 }
 
+/// The paper's experiment with the given solver, timing and plant model, for `duration` seconds.
+SimulationConfig PaperExperiment(const Variant& v, std::string_view plant, double duration) {
+  SimulationConfig cfg;
+  cfg.plant_model = std::string(plant);
+  cfg.duration = duration;
+  cfg.integrator = v.integrator;
+  cfg.timing = v.timing;
+  return cfg;
+}
+
 bool SameLogs(const RunResult& a, const RunResult& b) {
   return a.log.size() == b.log.size() && a.steps == b.steps && a.status == b.status &&
          std::memcmp(&a.end_time, &b.end_time, sizeof a.end_time) == 0 &&
@@ -153,11 +163,8 @@ TYPED_TEST(Conformance, AStepIsTrackedAndNothingBecomesNonFinite) {
 TYPED_TEST(Conformance, StepLoopAllocatesNothing) {
   for (const Variant& v : Variants())
     for (bool keep_log : {true, false}) {
-      SimulationConfig cfg;  // the paper's experiment, 35 s: past the disturbance onset
-      cfg.plant_model = std::string(TypeParam::Plant::kName);
-      cfg.duration = 35.0;
-      cfg.integrator = v.integrator;
-      cfg.timing = v.timing;
+      // 35 s: past the disturbance onset.
+      SimulationConfig cfg = PaperExperiment(v, TypeParam::Plant::kName, 35.0);
       cfg.keep_log = keep_log;
       for (const auto& c : TestFixture::Presets()) {
         auto loop = TestFixture::Make(cfg, c);
@@ -174,11 +181,7 @@ TYPED_TEST(Conformance, StepLoopAllocatesNothing) {
 TYPED_TEST(Conformance, ResetRestoresTheFirstFlightBitForBit) {
   for (const Variant& v : Variants())
     for (const auto& c : TestFixture::Presets()) {
-      SimulationConfig cfg;
-      cfg.plant_model = std::string(TypeParam::Plant::kName);
-      cfg.duration = 32.0;
-      cfg.integrator = v.integrator;
-      cfg.timing = v.timing;
+      SimulationConfig cfg = PaperExperiment(v, TypeParam::Plant::kName, 32.0);
       auto loop = TestFixture::Make(cfg, c);
       loop.Reset();
       const RunResult first = loop.Finish();
@@ -197,11 +200,7 @@ TYPED_TEST(Conformance, ResetRestoresTheFirstFlightBitForBit) {
 TYPED_TEST(Conformance, FlightsAreDeterministicAlsoOnTwoThreads) {
   for (const Variant& v : Variants())
     for (const auto& c : TestFixture::Presets()) {
-      SimulationConfig cfg;
-      cfg.plant_model = std::string(TypeParam::Plant::kName);
-      cfg.duration = 32.0;
-      cfg.integrator = v.integrator;
-      cfg.timing = v.timing;
+      SimulationConfig cfg = PaperExperiment(v, TypeParam::Plant::kName, 32.0);
       const RunResult alone = TestFixture::Fly(cfg, c);
       RunResult a, b;
       std::thread ta([&] { a = TestFixture::Fly(cfg, c); });
@@ -218,11 +217,7 @@ TYPED_TEST(Conformance, StepApiFliesTheFlightOfSimulate) {
   // gives Simulate's result bit for bit, metrics included; each Step advances one period.
   for (const Variant& v : Variants())
     for (const auto& c : TestFixture::Presets()) {
-      SimulationConfig cfg;
-      cfg.plant_model = std::string(TypeParam::Plant::kName);
-      cfg.duration = 32.0;
-      cfg.integrator = v.integrator;
-      cfg.timing = v.timing;
+      SimulationConfig cfg = PaperExperiment(v, TypeParam::Plant::kName, 32.0);
       cfg.control_period = v.timing == ControllerTiming::kSampled ? 0.01 : cfg.control_period;
       const RunResult whole = Simulate(cfg, c);
       Simulation sim(cfg, c);
@@ -243,6 +238,21 @@ TYPED_TEST(Conformance, StepApiFliesTheFlightOfSimulate) {
           EXPECT_EQ(whole.metrics.windows[w].axes[i].rmse, stepped.metrics.windows[w].axes[i].rmse);
       EXPECT_EQ(whole.Describe(), stepped.Describe());
     }
+}
+
+TYPED_TEST(Conformance, FinishAfterFinishFliesTheFlightAgain) {
+  // Finish leaves the loop unprepared: a second Finish (or Step, or Run) starts again from the
+  // configured initial condition instead of reading a spent result.
+  const Variant v{IntegratorKind::kOde3, ControllerTiming::kSampled};
+  const SimulationConfig cfg = PaperExperiment(v, TypeParam::Plant::kName, 31.0);
+  for (const auto& c : TestFixture::Presets()) {
+    auto loop = TestFixture::Make(cfg, c);
+    const RunResult first = loop.Finish();
+    const RunResult second = loop.Finish();
+    EXPECT_TRUE(SameLogs(first, second)) << c.name;
+    EXPECT_EQ(first.log.size(), cfg.LogRowCount()) << c.name;
+    EXPECT_EQ(first.metrics.windows.size(), second.metrics.windows.size()) << c.name;
+  }
 }
 
 TEST(ConformanceHarness, TheAllocationCounterSeesAllocations) {

@@ -95,7 +95,7 @@ class ClosedLoop {
   /// The metrics and the result; flies to the end first if it has not ended. The loop is then
   /// unprepared: the next Step or Run starts again from the configured initial condition.
   RunResult Finish() {
-    if (!finished_) Run();
+    if (!finished()) Run();
     result_.metrics = metrics_->Finish();
     if (result_.status == RunStatus::kDiverged) result_.detail = DescribeDivergence(divergence_);
     prepared_ = false;
