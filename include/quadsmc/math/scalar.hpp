@@ -6,7 +6,7 @@
 /// data-dependent choice those kernels make goes through the functions below, so a new scalar
 /// type needs overloads here and nowhere else. For `double` each one is the C library's function
 /// or the plain expression it replaces (same calls, same bits); a batch type overloads them with
-/// lane-wise versions (a select instead of a branch).
+/// lane-wise versions (a blend instead of a branch for Max, Clamp and Sgn).
 
 #include <algorithm>
 #include <cmath>
@@ -28,12 +28,5 @@ inline double Clamp(double x, double lo, double hi) { return std::clamp(x, lo, h
 
 /// sgn with sgn(0) = 0 (docs/model.md §13 item 23, as MATLAB's sign and Simulink's Sign block).
 inline double Sgn(double s) { return static_cast<double>((s > 0.0) - (s < 0.0)); }
-
-/// The lane type of the comparisons above for scalar T (bool for double).
-template <class T>
-using Mask = decltype(std::declval<T>() < std::declval<T>());
-
-/// `condition ? a : b`, lane by lane for a batch.
-inline double Select(bool condition, double a, double b) { return condition ? a : b; }
 
 }  // namespace quadsmc::math
