@@ -160,6 +160,18 @@ void Controller(std::ostream& o, const ControllerConfig& c, const VehicleParamet
                                                   : "1 / (eps + (eps - 1) E(s))")
         << "   (" << sc::EnumName(c.mu2_form) << ")\n";
       break;
+    case ReachingLaw::kCsmcBoundaryLayer:
+      o << "R_i = -K_i sat(s_i / Phi_i),  K = " << arr(c.switching_gain)
+        << "\nPhi = " << arr(c.boundary_layer) << "   (docs/baselines.md §3)\n"
+        << "ultimate bound |e_i| <= Phi_i / c_i once |s_i| <= Phi_i\n";
+      break;
+    case ReachingLaw::kNtsmc:
+      o << "NTSMC (docs/baselines.md §4) replaces the surfaces and the -c_i e_i' terms above:\n"
+        << "s_i = e_i + sig(e_i')^(p/q) / beta_i,  p/q = " << c.terminal_p << "/" << c.terminal_q
+        << ",  beta = " << arr(c.terminal_beta) << "\n"
+        << "-c_i e_i'  ->  -beta_i (q/p) sig(e_i')^(2 - p/q),   sig(x)^a = |x|^a sgn(x)\n"
+        << "R_i = -K_i sgn(s_i),  K = " << arr(c.switching_gain) << "\n";
+      break;
   }
   o << "```\n\n";
 }
@@ -209,7 +221,8 @@ void WriteEquations(const scenario::Scenario& s, std::ostream& o) {
       << (std::isfinite(c.end_time) ? " < " + F(c.end_time) : std::string()) << "\n";
   }
   o << "\n## Controllers\n\n";
-  for (const ControllerConfig& c : s.controllers) Controller(o, c, sim.nominal, sim.model);
+  for (const AnyControllerConfig& c : s.controllers)
+    std::visit([&](const auto& k) { Controller(o, k, sim.nominal, sim.model); }, c);
   o << "## Solver and timing (docs/model.md §11, §14)\n\n"
     << "Integrator " << sc::EnumName(sim.integrator) << ", fixed step h = " << F(sim.step)
     << " s, duration " << F(sim.duration) << " s; controller " << sc::EnumName(sim.timing);

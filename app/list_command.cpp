@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "output_writers.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/scenario/names.hpp"
 #include "quadsmc/scenario/scenario.hpp"
@@ -76,11 +77,14 @@ void PrintList(std::ostream& out, bool json_mode) {
   }
   j["vehicle presets"] = vehicles;
   json controllers = json::array();
-  if (text) *text << "\ncontroller presets ([[controllers]] preset; docs/model.md §9 Table 2)\n";
-  for (const std::string& name : ControllerPresetNames()) {
-    const ControllerConfig c = *ControllerPreset(name);
-    controllers.push_back({{"name", name}, {"law", std::string(sc::EnumName(c.law))}});
-    if (text) *text << "  " << name << ": law " << sc::EnumName(c.law) << "\n";
+  if (text)
+    *text << "\ncontroller presets ([[controllers]] preset; docs/model.md §9 Table 2, "
+             "docs/baselines.md)\n";
+  for (const AnyControllerConfig& c : AllControllerPresets()) {
+    const std::string kind(ControllerKindName(c));
+    const std::string law = LawLabel(c);
+    controllers.push_back({{"name", ControllerName(c)}, {"kind", kind}, {"law", law}});
+    if (text) *text << "  " << ControllerName(c) << ": kind " << kind << ", law " << law << "\n";
   }
   j["controller presets"] = controllers;
   json refs = json::array();

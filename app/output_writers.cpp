@@ -15,6 +15,13 @@
 #include "quadsmc/scenario/names.hpp"
 
 namespace quadsmc::cli {
+
+std::string LawLabel(const AnyControllerConfig& controller) {
+  if (const auto* smc = std::get_if<ControllerConfig>(&controller))
+    return std::string(ReachingLawName(smc->law));
+  return std::string(ControllerKindName(controller));
+}
+
 namespace {
 
 using nlohmann::json;
@@ -112,7 +119,7 @@ json MetricsJson(const scenario::Scenario& s, const std::vector<RunRecord>& runs
     const RunResult& r = run.result;
     json jr;
     jr["controller"] = r.controller;
-    jr["law"] = std::string(scenario::EnumName(run.law));
+    jr["law"] = run.law;
     jr["status"] = std::string(scenario::EnumName(r.status));
     jr["end_time"] = r.end_time;
     if (r.completed()) {
@@ -164,8 +171,8 @@ std::string MetricsCsv(const std::vector<RunRecord>& runs, const scenario::Scena
   std::string out = "controller,law,status,window,complete,channel,metric,value\n";
   for (const RunRecord& run : runs) {
     const RunResult& r = run.result;
-    const std::string prefix = r.controller + "," + std::string(scenario::EnumName(run.law)) + "," +
-                               std::string(scenario::EnumName(r.status)) + ",";
+    const std::string prefix =
+        r.controller + "," + run.law + "," + std::string(scenario::EnumName(r.status)) + ",";
     auto row = [&](std::string_view window, std::string_view comp, std::string_view channel,
                    std::string_view metric, std::string_view value) {
       out += prefix;

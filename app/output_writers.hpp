@@ -24,9 +24,13 @@ using scenario::IoError;
 /// One finished flight with its wall-clock time.
 struct RunRecord {
   RunResult result;
-  ReachingLaw law = ReachingLaw::kAsosmc;
+  std::string law;  ///< LawLabel of its controller
   double wall_time_s = 0.0;
 };
+
+/// What the `law` column of the results says of a controller: the reaching law of the
+/// sliding-mode kind ("asosmc", "csmc-bl", ...), the kind's name for the others ("pid").
+std::string LawLabel(const AnyControllerConfig& controller);
 
 /// Writes dir/name through a temporary and a rename (quadsmc/scenario/atomic_file.hpp).
 using scenario::WriteFileAtomically;

@@ -228,7 +228,7 @@ std::string ComparisonTable(const scenario::Scenario& s, const std::vector<RunRe
   for (std::size_t j = 0; j < n; ++j) names[j] = runs[j].result.controller + "  ";
   line("controller", names);
   std::vector<std::string> laws(n);
-  for (std::size_t j = 0; j < n; ++j) laws[j] = std::string(scenario::EnumName(runs[j].law)) + "  ";
+  for (std::size_t j = 0; j < n; ++j) laws[j] = runs[j].law + "  ";
   line("law", laws);
   line("status", status);
   std::size_t total_w = label_w;
@@ -274,16 +274,17 @@ int RunCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     return kExitUsage;
   }
   if (!options.controllers.empty()) {
-    std::vector<ControllerConfig> kept;
+    std::vector<AnyControllerConfig> kept;
     std::vector<std::string> kept_presets;
     std::set<std::string> seen;
     for (const std::string& want : options.controllers) {
-      auto it = std::find_if(s.controllers.begin(), s.controllers.end(),
-                             [&](const ControllerConfig& c) { return c.name == want; });
+      auto it =
+          std::find_if(s.controllers.begin(), s.controllers.end(),
+                       [&](const AnyControllerConfig& c) { return ControllerName(c) == want; });
       if (it == s.controllers.end()) {
         std::string names;
-        for (const ControllerConfig& c : s.controllers)
-          names += (names.empty() ? "" : ", ") + c.name;
+        for (const AnyControllerConfig& c : s.controllers)
+          names += (names.empty() ? "" : ", ") + ControllerName(c);
         PrintError(err, options.json, out,
                    "--controllers: no controller named '" + want + "' in " + options.file +
                        " (controllers: " + names + ")",
@@ -310,8 +311,9 @@ int RunCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
   {
     Progress progress(!options.quiet);
     for (std::size_t i = 0; i < s.controllers.size(); ++i) {
-      const ControllerConfig& c = s.controllers[i];
-      progress.Start("quadsmc: running " + c.name + " (" + std::to_string(i + 1) + "/" +
+      const AnyControllerConfig& c = s.controllers[i];
+      const std::string& name = ControllerName(c);
+      progress.Start("quadsmc: running " + name + " (" + std::to_string(i + 1) + "/" +
                      std::to_string(s.controllers.size()) + ")");
       const auto t0 = Clock::now();
       RunRecord rec;
@@ -323,8 +325,8 @@ int RunCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
                    kExitUsage);
         return kExitUsage;
       }
-      rec.result.controller = c.name;
-      rec.law = c.law;
+      rec.result.controller = name;
+      rec.law = LawLabel(c);
       rec.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
       progress.Done();
       runs.push_back(std::move(rec));
@@ -382,7 +384,7 @@ int RunCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     j["runs"] = json::array();
     for (const RunRecord& run : runs)
       j["runs"].push_back({{"controller", run.result.controller},
-                           {"law", std::string(scenario::EnumName(run.law))},
+                           {"law", run.law},
                            {"status", std::string(scenario::EnumName(run.result.status))},
                            {"end_time", run.result.end_time},
                            {"message", run.result.Describe()},

@@ -225,6 +225,20 @@ json ChannelJson(const ChannelReport& ch) {
   return out;
 }
 
+json SwitchingJson(const std::vector<stability::SwitchingChannelReport>& channels) {
+  json out = json::array();
+  auto opt = [](const std::optional<double>& v) { return v ? Num(*v) : json(nullptr); };
+  for (const auto& r : channels)
+    out.push_back({{"axis", kAxisNames[r.axis]},
+                   {"K", Num(r.gain)},
+                   {"D", Num(r.disturbance_bound)},
+                   {"reaching_condition", r.reaching_condition},
+                   {"reaching_time_bound", opt(r.reaching_time_bound)},
+                   {"ultimate_bound", opt(r.ultimate_bound)},
+                   {"sliding_time_per_unit_error", opt(r.sliding_time_per_unit_error)}});
+  return out;
+}
+
 }  // namespace
 
 void WriteStabilityText(const stability::StabilityReport& report, std::ostream& out) {
@@ -232,9 +246,12 @@ void WriteStabilityText(const stability::StabilityReport& report, std::ostream& 
          "(docs/model.md §8; Moreno-Osorio 2008/2012)\n";
   for (const auto& n : report.notes) out << "  note: " << n << "\n";
   for (const auto& c : report.controllers) {
-    out << "\n== controller " << c.name << " (" << ReachingLawName(c.law) << ") ==\n";
+    out << "\n== controller " << c.name << " (" << c.label << ") ==\n";
     if (!c.applicable) {
       out << "  " << c.not_applicable_reason << "\n";
+      if (!c.switching.empty()) out << "  its own guarantees (docs/baselines.md), per channel:\n";
+      for (const auto& sw : c.switching)
+        out << "    " << stability::DescribeSwitchingChannel(sw, c.law) << "\n";
       continue;
     }
     if (c.run_status) out << "  closed-loop run: " << *c.run_status << "\n";
@@ -250,11 +267,12 @@ void WriteStabilityJson(const stability::StabilityReport& report, std::ostream& 
     for (const auto& ch : c.channels) channels.push_back(ChannelJson(ch));
     controllers.push_back(
         {{"name", c.name},
-         {"law", std::string(ReachingLawName(c.law))},
+         {"law", c.label},
          {"applicable", c.applicable},
          {"not_applicable_reason", c.applicable ? json(nullptr) : json(c.not_applicable_reason)},
          {"run_status", c.run_status ? json(*c.run_status) : json(nullptr)},
          {"statements", c.statements},
+         {"switching", SwitchingJson(c.switching)},
          {"channels", channels}});
   }
   const stability::StabilityOptions& o = report.options;
@@ -281,8 +299,9 @@ void WriteStabilityJson(const stability::StabilityReport& report, std::ostream& 
 }
 
 int RunStabilityCommand(const quadsmc::SimulationConfig& sim,
-                        const std::vector<quadsmc::ControllerConfig>& controllers, bool json_output,
-                        std::ostream& out, const stability::StabilityOptions& options) {
+                        const std::vector<quadsmc::AnyControllerConfig>& controllers,
+                        bool json_output, std::ostream& out,
+                        const stability::StabilityOptions& options) {
   const stability::StabilityReport report = stability::AnalyzeStability(sim, controllers, options);
   if (json_output) {
     WriteStabilityJson(report, out);

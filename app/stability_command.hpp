@@ -15,7 +15,7 @@ namespace quadsmc::cli {
 /// (or, with `json`, one JSON document) to `out`. Returns 0. Invalid configurations throw
 /// ValidationError (the CLI's top-level handler reports it).
 int RunStabilityCommand(const quadsmc::SimulationConfig& sim,
-                        const std::vector<quadsmc::ControllerConfig>& controllers, bool json,
+                        const std::vector<quadsmc::AnyControllerConfig>& controllers, bool json,
                         std::ostream& out, const stability::StabilityOptions& options = {});
 
 /// The readable tables of a report (what RunStabilityCommand prints without --json).

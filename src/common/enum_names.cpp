@@ -34,10 +34,12 @@ QUADSMC_ENUM_TABLE(
      "yaw row (a, -a, a, -a), rotors 2 and 4 spin about +z (default, docs/model.md §3)"},
     {MixerPattern::kBouabdallah, "bouabdallah", "yaw row (-a, a, -a, a), spin directions reversed"},
     {MixerPattern::kCustom, "custom", "model.mixer.matrix and model.mixer.spin"})
-QUADSMC_ENUM_TABLE(ReachingLaw,
-                   {ReachingLaw::kAsosmc, "asosmc", "the paper's advanced SOSMC, Eq. 11"},
-                   {ReachingLaw::kSosmc, "sosmc", "standard super-twisting SMC"},
-                   {ReachingLaw::kCsmc, "csmc", "conventional SMC, R = -K11 sgn(s)"})
+QUADSMC_ENUM_TABLE(
+    ReachingLaw, {ReachingLaw::kAsosmc, "asosmc", "the paper's advanced SOSMC, Eq. 11"},
+    {ReachingLaw::kSosmc, "sosmc", "standard super-twisting SMC"},
+    {ReachingLaw::kCsmc, "csmc", "conventional SMC, R = -K11 sgn(s)"},
+    {ReachingLaw::kCsmcBoundaryLayer, "csmc-bl", "CSMC with a boundary layer, R = -K sat(s / Phi)"},
+    {ReachingLaw::kNtsmc, "ntsmc", "nonsingular terminal SMC, s = e + sig(e')^(p/q) / beta"})
 // docs/model.md §13 item 6.
 QUADSMC_ENUM_TABLE(EquivalentErrorTerm,
                    {EquivalentErrorTerm::kRateError, "rate-error", "-c e' (default)"},

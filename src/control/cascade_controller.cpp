@@ -52,6 +52,10 @@ inline ReachingTerm Reach(const ControllerConfig& c, const AsosmcChannel& a, int
     return CsmcReaching(s, c.switching_gain[i]);
   } else if constexpr (kLaw == ReachingLaw::kSosmc) {
     return SuperTwistingReaching(s, z, c.alpha[i], c.gamma[i]);
+  } else if constexpr (kLaw == ReachingLaw::kCsmcBoundaryLayer) {
+    return BoundaryLayerReaching(s, c.switching_gain[i], c.boundary_layer[i]);
+  } else if constexpr (kLaw == ReachingLaw::kNtsmc) {
+    return CsmcReaching(s, c.switching_gain[i]);
   } else {
     return AsosmcReaching(s, z, a);
   }
@@ -68,6 +72,10 @@ void CascadeController::Evaluate(double t, const VehicleMeasurement& m, const Re
       return EvaluateLaw<ReachingLaw::kSosmc>(t, m, ref, integral, out);
     case ReachingLaw::kAsosmc:
       return EvaluateLaw<ReachingLaw::kAsosmc>(t, m, ref, integral, out);
+    case ReachingLaw::kCsmcBoundaryLayer:
+      return EvaluateLaw<ReachingLaw::kCsmcBoundaryLayer>(t, m, ref, integral, out);
+    case ReachingLaw::kNtsmc:
+      return EvaluateLaw<ReachingLaw::kNtsmc>(t, m, ref, integral, out);
   }
 }
 
@@ -79,14 +87,20 @@ void CascadeController::EvaluateLaw(double t, const VehicleMeasurement& m,
   ControllerTelemetry& tel = out.telemetry;
   tel.integral = integral;
   const bool literal_error = c.error_term == EquivalentErrorTerm::kPaperLiteral;
+  const double terminal_ratio = c.TerminalRatio();
 
   // One channel of §6, with its telemetry.
   auto channel = [&](int i, double e, double edot, double feedforward) {
     double s;
     ReachingTerm r;
-    const double bracket = SlidingChannel(
-        c.surface_slope[i], literal_error, e, edot, feedforward,
-        [&](double si) { return Reach<kLaw>(c, asosmc_[i], i, si, integral[i]); }, s, r);
+    const auto reach = [&](double si) { return Reach<kLaw>(c, asosmc_[i], i, si, integral[i]); };
+    double bracket;
+    if constexpr (kLaw == ReachingLaw::kNtsmc)
+      bracket = TerminalSlidingChannel(c.terminal_beta[i], terminal_ratio, e, edot, feedforward,
+                                       reach, s, r);
+    else
+      bracket =
+          SlidingChannel(c.surface_slope[i], literal_error, e, edot, feedforward, reach, s, r);
     tel.sliding[i] = s;
     tel.mu1[i] = r.mu1;
     tel.mu2[i] = r.mu2;

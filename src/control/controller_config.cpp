@@ -18,6 +18,18 @@ void RequireAxisArray(const std::string& prefix, const AxisArray& v, bool strict
   }
 }
 
+// docs/baselines.md §4: p > q > 0 odd, 1 < p/q < 2, so that sig(e')^{p/q} and
+// sig(e')^{2 - p/q} are real, odd and non-singular.
+void ValidateTerminalExponents(const std::string& prefix, int p, int q) {
+  const std::string odd = "an odd positive integer";
+  if (q <= 0 || q % 2 == 0) throw ValidationError(prefix + ".terminal_q", std::to_string(q), odd);
+  if (p <= 0 || p % 2 == 0) throw ValidationError(prefix + ".terminal_p", std::to_string(p), odd);
+  if (!(p > q && p < 2 * q))
+    throw ValidationError(
+        prefix + ".terminal_p", std::to_string(p),
+        "an odd integer with q < p < 2q (q = terminal_q = " + std::to_string(q) + ")");
+}
+
 }  // namespace
 
 void ControllerConfig::Validate() const {
@@ -39,6 +51,15 @@ void ControllerConfig::Validate() const {
         RequireOpenInterval(p + ".epsilon[" + std::to_string(i) + "]", epsilon[i], 0.0, 1.0);
       RequirePositive(p + ".mu_shape.alpha", mu_shape.alpha);
       RequirePositive(p + ".mu_shape.p", mu_shape.p);
+      break;
+    case ReachingLaw::kCsmcBoundaryLayer:
+      RequireAxisArray(p + ".switching_gain", switching_gain, false);
+      RequireAxisArray(p + ".boundary_layer", boundary_layer, true);
+      break;
+    case ReachingLaw::kNtsmc:
+      RequireAxisArray(p + ".switching_gain", switching_gain, false);
+      RequireAxisArray(p + ".terminal_beta", terminal_beta, true);
+      ValidateTerminalExponents(p, terminal_p, terminal_q);
       break;
   }
   if (desired_derivative == DesiredAngleDerivative::kCommandFilter)
@@ -89,7 +110,7 @@ ControllerConfig AsosmcTable2(AsosmcGainMapping mapping) {
 }
 
 std::vector<std::string> ControllerPresetNames() {
-  return {"csmc", "sosmc", "asosmc", "asosmc-beta-k32"};
+  return {"csmc", "sosmc", "asosmc", "asosmc-beta-k32", "csmc-bl", "ntsmc"};
 }
 
 std::optional<ControllerConfig> ControllerPreset(std::string_view name) {
@@ -101,7 +122,46 @@ std::optional<ControllerConfig> ControllerPreset(std::string_view name) {
     c.name = "asosmc-beta-k32";
     return c;
   }
+  if (name == "csmc-bl") return CsmcBoundaryLayerPreset();
+  if (name == "ntsmc") return NtsmcPreset();
   return std::nullopt;
+}
+
+// The textbook design rule K >= D + eta (docs/baselines.md §3): D is the paper disturbance's
+// amplitude per channel (0.5 m/s^2, 0.25 rad/s^2, docs/model.md §10); K leaves a margin eta of
+// 0.5 for the rest of the model error (the unmodelled desired-angle derivatives, the coupling
+// of the position channels through the tilt).
+constexpr AxisArray kSwitchingGainForPaperDisturbance = {1.0, 1.0, 1.0, 0.75, 0.75, 0.75};
+
+ControllerConfig CsmcBoundaryLayerPreset() {
+  ControllerConfig c;
+  c.name = "csmc-bl";
+  c.law = ReachingLaw::kCsmcBoundaryLayer;
+  c.switching_gain = kSwitchingGainForPaperDisturbance;
+  // Phi / c = 0.02 m (rad): the ultimate error bound the layer allows, with the surface slope
+  // c = 2.5 of Table 2.
+  c.boundary_layer = {0.05, 0.05, 0.05, 0.05, 0.05, 0.05};
+  return c;
+}
+
+ControllerConfig NtsmcPreset() {
+  ControllerConfig c;
+  c.name = "ntsmc";
+  c.law = ReachingLaw::kNtsmc;
+  c.switching_gain = kSwitchingGainForPaperDisturbance;
+  // p/q = 5/3 (Feng, Yu and Man's example range); beta = 1 puts the surface's time to zero
+  // from a 1 m error at p / (beta^{q/p} (p - q)) = 2.5 s.
+  c.terminal_beta = {1, 1, 1, 1, 1, 1};
+  c.terminal_p = 5;
+  c.terminal_q = 3;
+  // The position channels' -K sgn(s) makes the desired tilt jump by about atan(K / g) at each
+  // switch; the backward difference turns each jump into a spike of phi_d' and phi_d'' that the
+  // terminal attitude surface (whose equivalent control damps e' only as |e'|^{1/3}) cannot
+  // absorb: with it every tried gain diverged within 15 s (docs/baselines.md §4). The command
+  // filter gives bounded derivatives.
+  c.desired_derivative = DesiredAngleDerivative::kCommandFilter;
+  c.filter_natural_frequency = 50.0;
+  return c;
 }
 
 std::string_view ReachingLawName(ReachingLaw law) { return EnumName(law); }

@@ -161,18 +161,21 @@ DisturbanceSource ReadDisturbance(Reader r) {
   return d;
 }
 
-ControllerConfig ReadController(Reader& c, const std::string& name, const std::string& preset,
-                                ReachingLaw law, YawDragForm model_yaw_drag) {
-  ControllerConfig k = *ControllerPreset(preset);
-  k.name = name;
-  k.law = law;
-  k.yaw_drag = model_yaw_drag;  // the controller assumes the plant's form unless told otherwise
+// Each controller kind's own keys of a [[controllers]] table (one overload per registered
+// kind): `k` holds the preset's values, the name and the kind's defaults from the experiment.
+void ReadControllerFields(Reader& c, ControllerConfig& k, const SimulationConfig& sim) {
+  k.yaw_drag = sim.model.yaw_drag;  // the controller assumes the plant's form unless told otherwise
+  if (c.Has("law")) k.law = c.Enum("law", k.law);
   using K = ControllerConfig;
   c.Fields(k, Field{"surface_slope", &K::surface_slope, kPositive},
            Field{"switching_gain", &K::switching_gain, kNonNegative},
            Field{"alpha", &K::alpha, kNonNegative}, Field{"beta", &K::beta, kNonNegative},
            Field{"gamma", &K::gamma, kNonNegative}, Field{"epsilon", &K::epsilon, Open(0.0, 1.0)},
-           Field{"mu1_form", &K::mu1_form}, Field{"mu2_form", &K::mu2_form});
+           Field{"mu1_form", &K::mu1_form}, Field{"mu2_form", &K::mu2_form},
+           Field{"boundary_layer", &K::boundary_layer, kPositive},
+           Field{"terminal_beta", &K::terminal_beta, kPositive});
+  k.terminal_q = static_cast<int>(c.Integer("terminal_q", k.terminal_q, 1, 999));
+  k.terminal_p = static_cast<int>(c.Integer("terminal_p", k.terminal_p, 1, 1999));
   {
     Reader s = c.Sub("mu_shape");
     using M = decltype(k.mu_shape);
@@ -193,8 +196,47 @@ ControllerConfig ReadController(Reader& c, const std::string& name, const std::s
   }
   c.Fields(k, Field{"angle_limits", &K::angle_limits},
            Field{"max_desired_tilt", &K::max_desired_tilt, LeftOpen(0.0, 0.5 * kPi)});
-  c.Finish();
-  return k;
+}
+
+// The preset a [[controllers]] table starts from: `preset`, or the kind's default (the SMC
+// kind's is the one named after its law).
+struct ChosenPreset {
+  std::string name;
+  AnyControllerConfig config;
+};
+
+ChosenPreset ChoosePreset(Reader& c) {
+  std::vector<std::string> kinds;
+  for (const KindInfo& k : ControllerKinds()) kinds.emplace_back(k.name);
+  const std::vector<AnyControllerConfig> presets = AllControllerPresets();
+  std::vector<std::string> names;
+  for (const auto& p : presets) names.push_back(ControllerName(p));
+  const std::optional<std::string> kind =
+      c.Has("kind") ? std::optional(c.Choice("kind", kinds.front(), kinds)) : std::nullopt;
+  if (!kind) c.Get("kind");
+  if (c.Has("law") && kind && *kind != CascadeController::kName)
+    c.Fail(c.table().get("law"), c.Key("law"), c.Text(*c.table().get("law")),
+           "absent: `law` belongs to kind \"" + std::string(CascadeController::kName) +
+               "\", this controller is kind \"" + *kind + "\"");
+  std::string def;
+  if (!kind || *kind == CascadeController::kName) {
+    def = std::string(
+        EnumName(c.Has("law") ? c.Enum("law", ReachingLaw::kAsosmc) : ReachingLaw::kAsosmc));
+  } else {
+    for (const auto& p : presets)
+      if (ControllerKindName(p) == *kind) {
+        def = ControllerName(p);
+        break;
+      }
+  }
+  const std::string name = c.Choice("preset", def, names);
+  const auto it = std::find_if(presets.begin(), presets.end(),
+                               [&](const auto& p) { return ControllerName(p) == name; });
+  if (kind && ControllerKindName(*it) != *kind)
+    c.Fail(c.table().get("preset"), c.Key("preset"), "\"" + name + "\"",
+           "a preset of kind \"" + *kind + "\" (\"" + name + "\" is a \"" +
+               std::string(ControllerKindName(*it)) + "\" controller)");
+  return {name, *it};
 }
 
 void ReadControllers(Reader& root, Scenario& s) {
@@ -213,29 +255,25 @@ void ReadControllers(Reader& root, Scenario& s) {
     root.Fail(root.table().get("controllers"), "controllers", "[]", "",
               "at least one [[controllers]] table is needed");
   std::set<std::string> names;
-  std::vector<std::string> law_names;
-  for (const auto& e : EnumTable<ReachingLaw>()) law_names.emplace_back(e.name);
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table& t = *a->get(i)->as_table();
     Reader c(t, "controllers[" + std::to_string(i) + "]", src);
-    std::optional<ReachingLaw> law;
-    if (c.Has("law"))
-      law = c.Enum("law", ReachingLaw::kAsosmc);
-    else
-      c.Get("law");
-    // The preset named after the law (the default law's without one).
-    const std::string def_preset = std::string(EnumName(law.value_or(ReachingLaw::kAsosmc)));
-    const std::string preset = c.Choice("preset", def_preset, ControllerPresetNames());
-    const ControllerConfig base = *ControllerPreset(preset);
-    const std::string name = c.String("name", base.name);
+    ChosenPreset preset = ChoosePreset(c);
+    const std::string name = c.String("name", ControllerName(preset.config));
     if (!IsSafeName(name)) c.Fail(t.get("name"), c.Key("name"), "\"" + name + "\"", kSafeNameRule);
     if (!names.insert(name).second)
       c.Fail(t.get("name") != nullptr ? t.get("name") : &t, c.Key("name"), "\"" + name + "\"",
              "unique among the controllers (two are named \"" + name + "\")");
     c.set_path("controllers." + name);
-    s.controllers.push_back(
-        ReadController(c, name, preset, law.value_or(base.law), s.simulation.model.yaw_drag));
-    s.controller_presets.push_back(preset);
+    std::visit(
+        [&](auto& k) {
+          k.name = name;
+          ReadControllerFields(c, k, s.simulation);
+        },
+        preset.config);
+    c.Finish();
+    s.controllers.push_back(std::move(preset.config));
+    s.controller_presets.push_back(preset.name);
   }
 }
 
@@ -263,8 +301,8 @@ std::vector<MetricWindow> ReadWindows(Reader& m, double duration) {
 
 // Maps a core ValidationError field back to the scenario's key path.
 std::string KeyPathOfField(const Scenario& s, const std::string& field) {
-  for (const ControllerConfig& c : s.controllers)
-    if (field.rfind(c.name + ".", 0) == 0) return "controllers." + field;
+  for (const AnyControllerConfig& c : s.controllers)
+    if (field.rfind(ControllerName(c) + ".", 0) == 0) return "controllers." + field;
   const std::string comp = "disturbance.components[";
   if (field.rfind(comp, 0) == 0) {
     const std::size_t close = field.find(']', comp.size());
@@ -402,7 +440,7 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
   // The core's own checks, as a second line; their field names map back to key paths.
   try {
     sim.Validate();
-    for (const ControllerConfig& c : s.controllers) c.Validate();
+    for (const AnyControllerConfig& c : s.controllers) ValidateController(c);
   } catch (const ValidationError& e) {
     const std::string key = KeyPathOfField(s, e.field());
     throw MakeError(s.source, detail::LocateNode(table, key), key, e.value(), e.allowed());

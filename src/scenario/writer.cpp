@@ -127,10 +127,9 @@ void WriteReference(Writer& w, const ReferenceSpec& spec) {
   }
 }
 
-void WriteController(Writer& w, const ControllerConfig& c, const std::string& preset) {
-  w.ArrayTable("controllers");
-  w.Key("name", Quote(c.name));
-  w.Key("preset", Quote(preset));
+// Each controller kind's own keys (one overload per registered kind), after name, kind and
+// preset.
+void WriteControllerFields(Writer& w, const ControllerConfig& c) {
   w.Key("law", Name(c.law));
   w.Key("surface_slope", Floats(c.surface_slope));
   w.Key("switching_gain", Floats(c.switching_gain));
@@ -138,6 +137,14 @@ void WriteController(Writer& w, const ControllerConfig& c, const std::string& pr
   w.Key("beta", Floats(c.beta));
   w.Key("gamma", Floats(c.gamma));
   w.Key("epsilon", Floats(c.epsilon));
+  // The baseline laws' own keys are written only where they act, so that the paper's
+  // effective scenarios keep their text.
+  if (c.law == ReachingLaw::kCsmcBoundaryLayer) w.Key("boundary_layer", Floats(c.boundary_layer));
+  if (c.law == ReachingLaw::kNtsmc) {
+    w.Key("terminal_beta", Floats(c.terminal_beta));
+    w.Key("terminal_p", std::to_string(c.terminal_p));
+    w.Key("terminal_q", std::to_string(c.terminal_q));
+  }
   w.Key("mu1_form", Name(c.mu1_form));
   w.Key("mu2_form", Name(c.mu2_form));
   w.Key("mu_shape", "{ alpha = " + Float(c.mu_shape.alpha) + ", p = " + Float(c.mu_shape.p) + " }");
@@ -151,6 +158,14 @@ void WriteController(Writer& w, const ControllerConfig& c, const std::string& pr
                       ", min_tilt_cosine = " + Float(c.guards.min_tilt_cosine) + " }");
   w.Key("angle_limits", Name(c.angle_limits));
   w.Key("max_desired_tilt", c.max_desired_tilt);
+}
+
+void WriteController(Writer& w, const AnyControllerConfig& config, const std::string& preset) {
+  w.ArrayTable("controllers");
+  w.Key("name", Quote(ControllerName(config)));
+  w.Key("kind", Quote(std::string(ControllerKindName(config))));
+  w.Key("preset", Quote(preset));
+  std::visit([&](const auto& c) { WriteControllerFields(w, c); }, config);
 }
 
 }  // namespace
@@ -257,7 +272,7 @@ std::string ScenarioToToml(const Scenario& s) {
   for (std::size_t i = 0; i < s.controllers.size(); ++i)
     WriteController(w, s.controllers[i],
                     i < s.controller_presets.size() ? s.controller_presets[i]
-                                                    : std::string(EnumName(s.controllers[i].law)));
+                                                    : ControllerName(s.controllers[i]));
   return w.str();
 }
 
@@ -306,7 +321,10 @@ std::vector<OptionEntry> SpecOptions(const Scenario& s) {
   add("control.gain_units", std::string("inside-brackets"), 12);
   add("control.sgn_zero", 0.0, 23);
   for (std::size_t i = 0; i < s.controllers.size(); ++i) {
-    const ControllerConfig& c = s.controllers[i];
+    // The §13 options are the sliding-mode cascade's; the other kinds have none.
+    const auto* smc = std::get_if<ControllerConfig>(&s.controllers[i]);
+    if (smc == nullptr) continue;
+    const ControllerConfig& c = *smc;
     const std::string p = "controllers." + c.name + ".";
     add(p + "law", name(c.law), 0);
     add(p + "preset", i < s.controller_presets.size() ? s.controller_presets[i] : name(c.law), 11);

@@ -193,12 +193,13 @@ struct LoopImpl final : Simulation::Impl {
 
 }  // namespace
 
-Simulation::Simulation(SimulationConfig config, ControllerConfig controller) {
+Simulation::Simulation(SimulationConfig config, const AnyControllerConfig& controller) {
   WithPlantModel(config.plant_model, [&](auto plant) {
     using P = typename decltype(plant)::type;
-    std::string name = controller.name;
-    impl_ = std::make_unique<LoopImpl<P, CascadeController>>(std::move(config), controller,
-                                                             std::move(name));
+    VisitController(controller, [&](const auto& c, auto kind) {
+      using C = typename decltype(kind)::type;
+      impl_ = std::make_unique<LoopImpl<P, C>>(std::move(config), c, c.name);
+    });
   });
 }
 
@@ -222,9 +223,9 @@ RunResult Simulation::Run() {
   return Finish();
 }
 
-RunResult Simulate(const SimulationConfig& config, const ControllerConfig& controller) {
+RunResult Simulate(const SimulationConfig& config, const AnyControllerConfig& controller) {
   config.Validate();
-  controller.Validate();
+  ValidateController(controller);
   Simulation sim(config, controller);
   return sim.Run();
 }

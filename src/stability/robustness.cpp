@@ -76,6 +76,7 @@ ChannelDerivativeBound DisturbanceDerivativeBound(const DisturbanceSpec& disturb
   for (const auto& c : disturbance.components) {
     if (c.axis != axis || c.amplitude == 0.0 || k == 0.0) continue;
     if (!(c.start_time < horizon) || !(c.end_time > c.start_time)) continue;
+    out.magnitude += std::abs(k * c.amplitude);
     if (c.shape == DisturbanceShape::kSinusoid) {
       // d = A sin(w t' + phi) -> d' = A w cos(w t' + phi), |d'| <= |A| w.
       const double rate = k * c.amplitude * c.frequency;

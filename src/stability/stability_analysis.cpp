@@ -221,11 +221,11 @@ std::array<ReachingMeasurement, kNumAxes> MeasureReachingTimes(const RunResult& 
 }
 
 StabilityReport AnalyzeStability(const SimulationConfig& sim,
-                                 const std::vector<ControllerConfig>& controllers,
+                                 const std::vector<AnyControllerConfig>& controllers,
                                  const StabilityOptions& options) {
   sim.Validate();
   options.Validate();
-  for (const auto& c : controllers) c.Validate();
+  for (const auto& c : controllers) ValidateController(c);
 
   StabilityReport report;
   report.options = options;
@@ -252,16 +252,28 @@ StabilityReport AnalyzeStability(const SimulationConfig& sim,
                                            sim.model.disturbance_mode, sim.nominal, sim.duration);
   }
 
-  for (const auto& c : controllers) {
+  for (const AnyControllerConfig& any : controllers) {
     ControllerReport cr;
-    cr.name = c.name;
+    cr.name = ControllerName(any);
+    const auto* smc = std::get_if<ControllerConfig>(&any);
+    if (smc == nullptr) {
+      cr.label = std::string(ControllerKindName(any));
+      cr.not_applicable_reason = "not applicable: " + cr.label +
+                                 " is not a sliding-mode controller; docs/model.md §8's "
+                                 "analysis is of the sliding-mode cascade";
+      report.controllers.push_back(std::move(cr));
+      continue;
+    }
+    const ControllerConfig& c = *smc;
     cr.law = c.law;
+    cr.label = std::string(ReachingLawName(c.law));
     cr.applicable = IsSuperTwisting(c.law);
     if (!cr.applicable) {
       cr.not_applicable_reason = "not applicable: " + std::string(ReachingLawName(c.law)) +
-                                 " is a first-order law (R = -K sgn s), not a super-twisting "
+                                 " is a first-order switching law, not a super-twisting "
                                  "algorithm; docs/model.md §8's "
                                  "Lyapunov analysis does not apply";
+      cr.switching = AnalyzeSwitchingLaw(c, InitialSlidingValues(sim, c), bounds);
       report.controllers.push_back(std::move(cr));
       continue;
     }

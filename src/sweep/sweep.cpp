@@ -235,7 +235,8 @@ SweepPlan PlanSweep(std::string_view text, std::string_view source,
   plan.layout.metrics = MetricLayout::ForSimulation(plan.base.simulation);
   plan.spec = ParseSweepSpec(sweep_table, plan.effective, source, plan.layout.metrics.names);
   plan.layout.drawn_columns = plan.spec.DrawnColumns();
-  for (const ControllerConfig& c : plan.base.controllers) plan.layout.controllers.push_back(c.name);
+  for (const AnyControllerConfig& c : plan.base.controllers)
+    plan.layout.controllers.push_back(ControllerName(c));
   plan.hash = scenario::Fnv1a64Hex(std::string(kManifestFormat) + "\n" + effective_text + "\n" +
                                    plan.spec.ToToml());
   return plan;
@@ -274,13 +275,13 @@ SampleResult RunSample(const SweepPlan& plan, std::uint64_t index) {
   }
   bool same_controllers = s.controllers.size() == plan.layout.controllers.size();
   for (std::size_t i = 0; same_controllers && i < s.controllers.size(); ++i)
-    same_controllers = s.controllers[i].name == plan.layout.controllers[i];
+    same_controllers = ControllerName(s.controllers[i]) == plan.layout.controllers[i];
   if (!same_controllers)
     throw PlainError(plan.source, "sweep", "(controllers)", "",
                      "a sweep may not rename, add or remove controllers");
   SimulationConfig sim = s.simulation;
   sim.keep_log = false;  // metrics online, no log: fast and small
-  for (const ControllerConfig& c : s.controllers) {
+  for (const AnyControllerConfig& c : s.controllers) {
     const RunResult run = Simulate(sim, c);
     RunOutcome o;
     o.status = run.status;

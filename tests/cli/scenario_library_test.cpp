@@ -8,6 +8,9 @@
 namespace quadsmc::scenario {
 namespace {
 
+// The sliding-mode configuration of a scenario's controller (these scenarios have no other kind).
+const ControllerConfig& Smc(const AnyControllerConfig& c) { return std::get<ControllerConfig>(c); }
+
 toml::table Parse(const std::string& text) { return ParseScenarioText(text, "t.toml"); }
 
 Scenario FromText(const std::string& text, const std::vector<std::string>& sets = {}) {
@@ -29,15 +32,15 @@ TEST(ScenarioDefaults, EmptyFileIsThePaperExperiment) {
   const Scenario s = FromText("");
   EXPECT_EQ(s.name, "t");  // the file's stem
   ASSERT_EQ(s.controllers.size(), 3u);
-  EXPECT_EQ(s.controllers[0].law, ReachingLaw::kCsmc);
-  EXPECT_EQ(s.controllers[2].law, ReachingLaw::kAsosmc);
+  EXPECT_EQ(Smc(s.controllers[0]).law, ReachingLaw::kCsmc);
+  EXPECT_EQ(Smc(s.controllers[2]).law, ReachingLaw::kAsosmc);
   // docs/model.md §9 Table 1 and Table 2, §11 solver.
   EXPECT_EQ(s.simulation.nominal.mass, 0.0627);
   EXPECT_EQ(s.simulation.plant.mass, 0.0627);
   EXPECT_EQ(s.simulation.step, 0.005);
   EXPECT_EQ(s.simulation.duration, 60.0);
-  EXPECT_EQ(s.controllers[2].beta[2], 12.0);   // K33
-  EXPECT_EQ(s.controllers[2].gamma[2], 15.0);  // K32
+  EXPECT_EQ(Smc(s.controllers[2]).beta[2], 12.0);   // K33
+  EXPECT_EQ(Smc(s.controllers[2]).gamma[2], 15.0);  // K32
   EXPECT_EQ(s.simulation.disturbance.OnsetTime(), 30.0);
   EXPECT_EQ(s.OutputDirectory(), std::filesystem::path("out/t"));
 }
@@ -60,8 +63,8 @@ TEST(ScenarioControllers, YawDragFollowsTheModelUnlessGiven) {
       "[model]\nyaw_drag = \"with-arm\"\n[[controllers]]\npreset = \"asosmc\"\n"
       "[[controllers]]\nname = \"mismatch\"\npreset = \"asosmc\"\n"
       "yaw_drag = \"control-law\"\n");
-  EXPECT_EQ(s.controllers[0].yaw_drag, YawDragForm::kWithArm);
-  EXPECT_EQ(s.controllers[1].yaw_drag, YawDragForm::kControlLaw);
+  EXPECT_EQ(Smc(s.controllers[0]).yaw_drag, YawDragForm::kWithArm);
+  EXPECT_EQ(Smc(s.controllers[1]).yaw_drag, YawDragForm::kControlLaw);
 }
 
 TEST(ScenarioOverrides, SetExistingCreatedAndIndexedKeys) {
@@ -74,10 +77,10 @@ TEST(ScenarioOverrides, SetExistingCreatedAndIndexedKeys) {
                       "controllers.asosmc.epsilon.yaw=0.3", "simulation.integrator=rk4"});
   EXPECT_EQ(s.simulation.nominal.mass, 0.08);
   EXPECT_EQ(s.simulation.limits.max_position, 50.0);
-  EXPECT_EQ(s.controllers[1].alpha, (AxisArray{1.0, 1.0, 1.0, 1.0, 2.5, 1.0}));
+  EXPECT_EQ(Smc(s.controllers[1]).alpha, (AxisArray{1.0, 1.0, 1.0, 1.0, 2.5, 1.0}));
   // Partial overrides merge into the preset's array (docs/model.md §9 K33 and epsilon).
-  EXPECT_EQ(s.controllers[0].beta, (AxisArray{0.05, 0.05, 7.0, 12, 12, 12}));
-  EXPECT_EQ(s.controllers[0].epsilon, (AxisArray{0.65, 0.65, 0.65, 0.5, 0.5, 0.3}));
+  EXPECT_EQ(Smc(s.controllers[0]).beta, (AxisArray{0.05, 0.05, 7.0, 12, 12, 12}));
+  EXPECT_EQ(Smc(s.controllers[0]).epsilon, (AxisArray{0.65, 0.65, 0.65, 0.5, 0.5, 0.3}));
   EXPECT_EQ(s.simulation.integrator, IntegratorKind::kRk4);
 }
 
@@ -135,9 +138,9 @@ TEST(ScenarioRoundTrip, EffectiveTomlLoadsBackToTheSameScenario) {
   EXPECT_EQ(b.simulation.metrics.windows.size(), 1u);
   EXPECT_EQ(b.simulation.log_every, 2);
   EXPECT_FALSE(b.simulation.keep_log);
-  EXPECT_EQ(b.controllers[0].beta, a.controllers[0].beta);
-  EXPECT_EQ(b.controllers[0].mu_shape.p, 2.0);
-  EXPECT_FALSE(b.controllers[0].guards.enabled);
+  EXPECT_EQ(Smc(b.controllers[0]).beta, Smc(a.controllers[0]).beta);
+  EXPECT_EQ(Smc(b.controllers[0]).mu_shape.p, 2.0);
+  EXPECT_FALSE(Smc(b.controllers[0]).guards.enabled);
   EXPECT_EQ(b.controller_presets[0], "asosmc-beta-k32");
 }
 

@@ -198,7 +198,8 @@ TEST_F(SweepRuns, EverySampleIsTheScenarioWithItsDrawnValuesSetOnTheCommandLine)
     s.simulation.keep_log = false;
     for (std::size_t c = 0; c < s.controllers.size(); ++c) {
       const RunResult run = Simulate(s.simulation, s.controllers[c]);
-      ASSERT_EQ(run.status, r.runs[c].status) << "sample " << k << " " << s.controllers[c].name;
+      ASSERT_EQ(run.status, r.runs[c].status)
+          << "sample " << k << " " << ControllerName(s.controllers[c]);
       std::vector<double> m(plan_->layout.metrics.names.size());
       plan_->layout.metrics.Extract(run.metrics, m.data());
       if (!run.completed()) continue;

@@ -313,6 +313,8 @@ def _state_grid(fig, plot: Plot, columns: list, labels: list, reference: str | N
                     keep.append(y)
         wild = []
         for run in runs:
+            if name not in run.series:  # a controller kind without this signal (pid: no s_i)
+                continue
             y = column(run, name)
             draw_run(ax, run, column(run, "t"), y)
             (wild if run.diverged else keep).append(y)

@@ -35,17 +35,23 @@ class LineStyle:
         return {"color": self.color, "linestyle": "-"}
 
 
-# Fixed styles of the paper's three laws (the proposed ASOSMC solid, drawn last).
+# Fixed styles of the paper's three laws (the proposed ASOSMC solid, drawn last) and of the
+# baselines.
 LAW_STYLES = {
     "csmc": LineStyle("#D55E00", (4.0, 1.5), "s"),  # vermillion, dashed
     "sosmc": LineStyle("#0072B2", (6.0, 1.5, 1.5, 1.5), "^"),  # blue, dash-dot
     "asosmc": LineStyle("#009E73", (), "o"),  # bluish green, solid
+    # The baselines of docs/baselines.md.
+    "csmc-bl": LineStyle("#CC79A7", (1.5, 1.0), "D"),  # reddish purple, dotted
+    "ntsmc": LineStyle("#E69F00", (8.0, 2.0), "v"),  # orange, long dash
+    "pid": LineStyle("#56B4E9", (3.0, 1.0, 1.0, 1.0, 1.0, 1.0), "P"),  # sky blue, dash-dot-dot
+    "se3": LineStyle("#882255", (5.0, 1.0, 1.0, 1.0), "X"),  # wine, dash-dot
 }
 EXTRA_STYLES = (
-    LineStyle("#CC79A7", (1.5, 1.0), "D"),  # reddish purple, dotted
-    LineStyle("#E69F00", (8.0, 2.0), "v"),  # orange, long dash
-    LineStyle("#56B4E9", (3.0, 1.0, 1.0, 1.0, 1.0, 1.0), "P"),  # sky blue, dash-dot-dot
-    LineStyle("#000000", (2.0, 2.0), "X"),  # black, short dash
+    LineStyle("#F0E442", (2.0, 2.0), "*"),  # yellow, short dash
+    LineStyle("#000000", (2.0, 2.0), "h"),  # black, short dash
+    LineStyle("#999933", (6.0, 1.0, 1.0, 1.0, 1.0, 1.0), "p"),  # olive, dash-dot-dot
+    LineStyle("#332288", (4.0, 1.0), "d"),  # indigo, dashed
 )
 REFERENCE_STYLE = {"color": REFERENCE_COLOR, "dashes": (1.0, 1.2), "linewidth": 1.1}
 

@@ -45,6 +45,17 @@ inline T SlidingChannel(double slope, bool literal_error, const T& e, const T& e
   return -slope * (literal_error ? e : edot) + feedforward + term.r;
 }
 
+/// One channel of the nonsingular terminal surface (docs/baselines.md §4) for scalar T:
+/// s = e + sig(e')^{p/q} / beta and the bracket -beta (q/p) sig(e')^{2 - p/q} + feedforward + R,
+/// which cancels e' in s' and leaves s' = (p/q) |e'|^{p/q - 1} R / beta. `ratio` is p/q.
+template <class T, class Reach>
+inline T TerminalSlidingChannel(double beta, double ratio, const T& e, const T& edot,
+                                const T& feedforward, Reach&& reach, T& s, ReachingTermT<T>& term) {
+  s = e + SignedPower(edot, ratio) / beta;
+  term = reach(s);
+  return -(beta / ratio) * SignedPower(edot, 2.0 - ratio) + feedforward + term.r;
+}
+
 /// Position sliding surfaces -> u_x, u_y, u_z -> desired roll and pitch (Eq. 4) and thrust u1 ->
 /// attitude sliding surfaces -> u2, u3, u4. The reaching law is a switch taken once per
 /// evaluation: plain inlinable arithmetic, no virtual call in the step loop. It satisfies the

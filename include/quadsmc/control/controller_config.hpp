@@ -14,9 +14,12 @@
 namespace quadsmc {
 
 enum class ReachingLaw {
-  kCsmc,    ///< conventional SMC, R = -K11 sgn(s)
-  kSosmc,   ///< second-order (super-twisting) SMC
-  kAsosmc,  ///< the paper's advanced SOSMC, Eq. 11
+  kCsmc,               ///< conventional SMC, R = -K11 sgn(s)
+  kSosmc,              ///< second-order (super-twisting) SMC
+  kAsosmc,             ///< the paper's advanced SOSMC, Eq. 11
+  kCsmcBoundaryLayer,  ///< CSMC with R = -K sat(s / Phi) (docs/baselines.md §3)
+  kNtsmc,  ///< nonsingular terminal SMC: its own surface and equivalent control (docs/baselines.md
+           ///< §4)
 };
 
 /// docs/model.md §13 item 6.
@@ -64,11 +67,20 @@ struct ControllerConfig {
   std::string name = "asosmc";
   ReachingLaw law = ReachingLaw::kAsosmc;
   AxisArray surface_slope = {2.5, 2.5, 2.5, 2.5, 2.5, 2.5};  ///< c_i [1/s]
-  AxisArray switching_gain = {0, 0, 0, 0, 0, 0};             ///< CSMC K11 (used by kCsmc only)
+  /// K of R = -K sgn(s) (CSMC K11), of -K sat(s / Phi) (boundary layer) and of NTSMC's
+  /// -K sgn(s).
+  AxisArray switching_gain = {0, 0, 0, 0, 0, 0};
   AxisArray alpha = {0, 0, 0, 0, 0, 0};  ///< square-root gain (SOSMC K21, ASOSMC K31)
   AxisArray beta = {0, 0, 0, 0, 0, 0};   ///< ASOSMC linear gain with mu1 (K33 by default)
   AxisArray gamma = {0, 0, 0, 0, 0, 0};  ///< integral gain (SOSMC K22, ASOSMC K32 by default)
   AxisArray epsilon = {0.65, 0.65, 0.65, 0.5, 0.5, 0.5};  ///< ASOSMC eps_i in (0, 1)
+  /// Phi_i > 0, the boundary layer's half-width in s units (kCsmcBoundaryLayer only).
+  AxisArray boundary_layer = {0.05, 0.05, 0.05, 0.05, 0.05, 0.05};
+  /// NTSMC surface s = e + sig(e')^{p/q} / beta_i (kNtsmc only): beta_i > 0 and odd integers
+  /// p > q with 1 < p/q < 2 (docs/baselines.md §4).
+  AxisArray terminal_beta = {1, 1, 1, 1, 1, 1};
+  int terminal_p = 5;
+  int terminal_q = 3;
   Mu1Form mu1_form = Mu1Form::kInverted;
   Mu2Form mu2_form = Mu2Form::kRatio;
   MuShape mu_shape = {};
@@ -82,6 +94,9 @@ struct ControllerConfig {
   AngleLimitMode angle_limits = AngleLimitMode::kArctanRange;
   double max_desired_tilt = 1.5707963267948966;  ///< [rad], with kSaturate
 
+  /// p / q of the NTSMC surface.
+  double TerminalRatio() const { return static_cast<double>(terminal_p) / terminal_q; }
+
   /// Throws ValidationError naming "<name>.<field>[i]"; epsilon must be in (0, 1) for ASOSMC.
   void Validate() const;
 };
@@ -91,7 +106,11 @@ ControllerConfig CsmcTable2();
 ControllerConfig SosmcTable2();
 ControllerConfig AsosmcTable2(AsosmcGainMapping mapping = AsosmcGainMapping::kBetaK33);
 
-/// "csmc", "sosmc", "asosmc", "asosmc-beta-k32".
+/// The baseline sliding-mode laws on the paper's vehicle (docs/baselines.md §3-4).
+ControllerConfig CsmcBoundaryLayerPreset();
+ControllerConfig NtsmcPreset();
+
+/// "csmc", "sosmc", "asosmc", "asosmc-beta-k32", "csmc-bl", "ntsmc".
 std::vector<std::string> ControllerPresetNames();
 std::optional<ControllerConfig> ControllerPreset(std::string_view name);
 

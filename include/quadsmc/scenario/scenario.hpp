@@ -71,8 +71,8 @@ struct Scenario {
   std::string plant_preset;  ///< preset [plant] started from; "" = the [vehicle] parameters
   DisturbanceSource disturbance;
   SimulationConfig simulation;
-  std::vector<ControllerConfig> controllers;    ///< in file order; names unique
-  std::vector<std::string> controller_presets;  ///< preset each controller started from
+  std::vector<AnyControllerConfig> controllers;  ///< in file order; names unique
+  std::vector<std::string> controller_presets;   ///< preset each controller started from
   OutputOptions output;
   std::string source;  ///< where it was read from (file name), for messages and the manifest
   bool has_sweep_table = false;  ///< the file has a [sweep] table (ignored here: quadsmc sweep)

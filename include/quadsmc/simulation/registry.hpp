@@ -13,6 +13,7 @@
 #include <tuple>
 #include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "quadsmc/control/cascade_controller.hpp"
@@ -42,6 +43,54 @@ static_assert(AllPlantModels(PlantModels{}), "a registered plant does not satisf
 static_assert(AllControllerModels(ControllerModels{}),
               "a registered controller does not satisfy ControllerModel");
 
+/// Any registered controller's configuration: one alternative per kind, in registry order.
+template <class... T>
+std::variant<typename T::Config...> ConfigVariantOf(TypeList<T...>);
+using AnyControllerConfig = decltype(ConfigVariantOf(ControllerModels{}));
+
+namespace detail {
+template <class Config, class... T>
+constexpr std::size_t KindIndexOf(TypeList<T...>) {
+  std::size_t i = 0, found = sizeof...(T);
+  ((std::is_same_v<Config, typename T::Config> ? (found = i, ++i) : ++i), ...);
+  return found;
+}
+template <std::size_t I, class... T>
+using KindAt = std::tuple_element_t<I, std::tuple<T...>>;
+template <class Config, class... T>
+auto ControllerOfConfig(TypeList<T...> list) -> KindAt<KindIndexOf<Config>(TypeList<T...>{}), T...>;
+}  // namespace detail
+
+/// The controller kind whose Config is `Config`.
+template <class Config>
+using ControllerOf = decltype(detail::ControllerOfConfig<Config>(ControllerModels{}));
+
+/// Calls fn(config, std::type_identity<C>{}) with the controller kind C that `config` holds.
+template <class Fn>
+decltype(auto) VisitController(const AnyControllerConfig& config, Fn&& fn) {
+  return std::visit(
+      [&](const auto& c) -> decltype(auto) {
+        using C = ControllerOf<std::decay_t<decltype(c)>>;
+        return fn(c, std::type_identity<C>{});
+      },
+      config);
+}
+
+/// The configuration's own name (the controller's name in a comparison).
+inline const std::string& ControllerName(const AnyControllerConfig& config) {
+  return std::visit([](const auto& c) -> const std::string& { return c.name; }, config);
+}
+/// The registered kind ("smc", "pid", ...) of a configuration.
+inline std::string_view ControllerKindName(const AnyControllerConfig& config) {
+  return VisitController(config, [](const auto&, auto kind) -> std::string_view {
+    return decltype(kind)::type::kName;
+  });
+}
+/// Throws ValidationError naming "<name>.<field>".
+inline void ValidateController(const AnyControllerConfig& config) {
+  std::visit([](const auto& c) { c.Validate(); }, config);
+}
+
 /// How each plant model is built from an experiment.
 inline EulerRateModel MakePlant(std::type_identity<EulerRateModel>, const SimulationConfig& s) {
   return EulerRateModel(s.plant, s.model);
@@ -59,6 +108,20 @@ inline std::vector<ControllerConfig> ControllerPresets(std::type_identity<Cascad
   for (const std::string& name : ControllerPresetNames())
     presets.push_back(*ControllerPreset(name));
   return presets;
+}
+
+/// Every preset of every controller kind, in registry order (preset names are unique across
+/// kinds: a [[controllers]] table may name one without its kind).
+inline std::vector<AnyControllerConfig> AllControllerPresets() {
+  std::vector<AnyControllerConfig> out;
+  [&]<class... T>(TypeList<T...>) {
+    (
+        [&] {
+          for (auto& c : ControllerPresets(std::type_identity<T>{})) out.emplace_back(std::move(c));
+        }(),
+        ...);
+  }(ControllerModels{});
+  return out;
 }
 
 /// The name and help line of one registered kind.

@@ -7,18 +7,20 @@
 
 #include "quadsmc/control/cascade_controller.hpp"
 #include "quadsmc/control/controller_config.hpp"
+#include "quadsmc/simulation/registry.hpp"
 #include "quadsmc/simulation/simulation_config.hpp"
 
 namespace quadsmc {
 
-/// One controller flying one experiment, with the plant model the experiment names. The pair
+/// One controller of any registered kind flying one experiment, with the plant model the
+/// experiment names. The pair
 /// is chosen once, at construction (one virtual call per Step or Run, none inside the step
 /// loop). Prepare (or Reset) allocates everything; Step and Execute run without a heap
 /// allocation (tested); Finish computes the metrics.
 class Simulation {
  public:
   /// Throws std::invalid_argument for a plant model the registry does not know.
-  Simulation(SimulationConfig config, ControllerConfig controller);
+  Simulation(SimulationConfig config, const AnyControllerConfig& controller);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -50,6 +52,6 @@ class Simulation {
 };
 
 /// Convenience: validate both configs and run.
-RunResult Simulate(const SimulationConfig& config, const ControllerConfig& controller);
+RunResult Simulate(const SimulationConfig& config, const AnyControllerConfig& controller);
 
 }  // namespace quadsmc

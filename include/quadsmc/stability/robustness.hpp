@@ -44,6 +44,7 @@ struct ChannelDerivativeBound {
   bool active = false;     ///< some non-zero component acts on this axis before the horizon
   double onset = 0.0;      ///< earliest start of an active component [s] (0 when none)
   double lipschitz = 0.0;  ///< L = sup |d'| between jumps (sum |scale A w| over sinusoids)
+  double magnitude = 0.0;  ///< D = sup |d| (sum |scale A| over the active components)
   std::vector<DisturbanceJump> jumps;  ///< instants of unbounded |d'| (step edges, gated starts)
   std::vector<PerturbationTerm> rate_terms;  ///< d' after the onset, as cosine terms
   double divisor = 1.0;                      ///< 1, or the nominal m / I in generalized-force mode

@@ -16,6 +16,7 @@
 #include "quadsmc/stability/lyapunov.hpp"
 #include "quadsmc/stability/reduced_system.hpp"
 #include "quadsmc/stability/robustness.hpp"
+#include "quadsmc/stability/switching_laws.hpp"
 
 namespace quadsmc::stability {
 
@@ -102,10 +103,13 @@ struct ChannelReport {
 
 struct ControllerReport {
   std::string name;
-  ReachingLaw law = ReachingLaw::kAsosmc;
+  ReachingLaw law = ReachingLaw::kAsosmc;  ///< of the sliding-mode kind
+  std::string label;  ///< the law's name, or the kind's for a controller of another kind
   bool applicable = false;
-  std::string not_applicable_reason;      ///< CSMC: "not a super-twisting law ..."
-  std::vector<ChannelReport> channels;    ///< six, in Axis order, when applicable
+  std::string not_applicable_reason;    ///< CSMC: "not a super-twisting law ..."
+  std::vector<ChannelReport> channels;  ///< six, in Axis order, when applicable
+  /// CSMC, boundary layer and NTSMC: the switching law's own guarantees (docs/baselines.md).
+  std::vector<SwitchingChannelReport> switching;
   std::optional<std::string> run_status;  ///< RunResult::Describe() of the closed-loop run
   std::vector<std::string>
       statements;  ///< where the analysis does not apply (docs/model.md §8 items 1-3)
@@ -157,8 +161,9 @@ std::array<ReachingMeasurement, kNumAxes> MeasureReachingTimes(const RunResult& 
                                                                const StabilityOptions& options);
 
 /// The whole analysis for every controller of a scenario. Validates the configurations.
+/// Controllers of a kind other than the sliding-mode cascade are reported as not applicable.
 StabilityReport AnalyzeStability(const SimulationConfig& sim,
-                                 const std::vector<ControllerConfig>& controllers,
+                                 const std::vector<AnyControllerConfig>& controllers,
                                  const StabilityOptions& options = {});
 
 }  // namespace quadsmc::stability
