@@ -16,6 +16,7 @@ namespace quadsmc::math {
 inline double Sin(double x) { return std::sin(x); }
 inline double Cos(double x) { return std::cos(x); }
 inline double Atan(double x) { return std::atan(x); }
+inline double Atan2(double y, double x) { return std::atan2(y, x); }
 inline double Exp(double x) { return std::exp(x); }
 inline double Pow(double x, double y) { return std::pow(x, y); }
 inline double Sqrt(double x) { return std::sqrt(x); }
