@@ -8,10 +8,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "flight_helpers.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/control/pid_cascade.hpp"
-#include "quadsmc/model/euler_rate_model.hpp"
-#include "quadsmc/simulation/closed_loop.hpp"
 #include "quadsmc/simulation/concepts.hpp"
 #include "test_helpers.hpp"
 
@@ -19,6 +18,7 @@ namespace quadsmc {
 namespace {
 
 using testing::NearMax;
+using testing::TimingName;
 using testing::Uniform;
 
 static_assert(ControllerModel<PidCascadeController>);
@@ -117,29 +117,12 @@ TEST(PidConfig, ValidateNamesTheField) {
 // ---------------------------------------------------------------------------------------------
 // Flights of the paper's plant.
 
-using Loop = ClosedLoop<EulerRateModel, PidCascadeController>;
-
 RunResult Fly(const SimulationConfig& cfg, const PidConfig& c = {}) {
-  cfg.Validate();
-  c.Validate();
-  Loop loop(cfg, EulerRateModel(cfg.plant, cfg.model),
-            PidCascadeController(c, cfg.nominal, cfg.model.yaw_input_coefficient), "pid");
-  loop.Reset();
-  return loop.Finish();
-}
-
-const char* TimingName(ControllerTiming t) {
-  return t == ControllerTiming::kSampled ? "sampled" : "continuous";
+  return testing::FlyPaperPlant<PidCascadeController>(cfg, c);
 }
 
 SimulationConfig Hover(ControllerTiming timing, double duration) {
-  SimulationConfig cfg;
-  cfg.reference = HoverReference{};
-  cfg.disturbance = {};
-  cfg.initial.position = Vec3(0, 0, 1);
-  cfg.duration = duration;
-  cfg.timing = timing;
-  return cfg;
+  return testing::HoverExperiment(timing, duration);
 }
 
 DisturbanceComponent Step(Axis axis, double amplitude, double start, double end = INFINITY) {
@@ -153,14 +136,8 @@ DisturbanceComponent Step(Axis axis, double amplitude, double start, double end 
 }
 
 TEST(PidFlight, HoverIsAnEquilibriumUnderBothTimings) {
-  for (ControllerTiming timing : {ControllerTiming::kSampled, ControllerTiming::kContinuous}) {
-    const RunResult r = Fly(Hover(timing, 5.0));
-    ASSERT_TRUE(r.completed()) << r.Describe();
-    double worst = 0.0;
-    for (const LogRow& row : r.log)
-      for (double e : row.error) worst = std::max(worst, std::abs(e));
-    EXPECT_LT(worst, 1e-12) << TimingName(timing);
-  }
+  // Rounding only: the hover thrust m g and level attitude are exact.
+  testing::ExpectHoverIsAnEquilibrium<PidCascadeController>(1e-12);
 }
 
 TEST(PidFlight, AntiWindupFreezesTheVerticalIntegralUnderThrustSaturation) {
@@ -248,34 +225,14 @@ TEST(PidFlight, RejectsASteadyDisturbanceWithZeroSteadyStateError) {
   }
 }
 
-double WorstPositionError(const RunResult& r, double from) {
-  double worst = 0.0;
-  for (const LogRow& row : r.log)
-    if (row.t >= from)
-      for (int i = 0; i < 3; ++i) worst = std::max(worst, std::abs(row.error[i]));
-  return worst;
-}
-
 TEST(PidFlight, TracksTheHelixUnderBothTimings) {
   // Helix of radius 1 m at 0.5 rad/s climbing 0.2 m/s, from the origin, with velocity and
   // acceleration feed-forward. What is left is the drag the cascade does not model (0.09 m/s^2
   // at 0.54 m/s, turning with the velocity, so the integral lags it) through the soft PX4
   // loops: quasi-statically 0.09 / (1.8 * 0.95) = 5.3 cm; measured 4.1 cm after 20 s; bound
   // 6 cm.
-  for (ControllerTiming timing : {ControllerTiming::kSampled, ControllerTiming::kContinuous}) {
-    SimulationConfig cfg;
-    HelixReference helix;
-    helix.climb_rate = 0.2;
-    cfg.reference = helix;
-    cfg.disturbance = {};
-    cfg.duration = 40.0;
-    cfg.timing = timing;
-    const RunResult r = Fly(cfg);
-    ASSERT_TRUE(r.completed()) << r.Describe();
-    const double worst = WorstPositionError(r, 20.0);
-    std::printf("  helix, %s: worst |e| after 20 s = %.3g m\n", TimingName(timing), worst);
-    EXPECT_LT(worst, 0.06);
-  }
+  testing::ExpectTracksUnderBothTimings<PidCascadeController>(testing::HelixExperiment(40.0), 20.0,
+                                                              0.06, "helix");
 }
 
 TEST(PidFlight, FliesThePaperFlight) {
@@ -284,15 +241,8 @@ TEST(PidFlight, FliesThePaperFlight) {
   // the unmodelled drag at 2 m/s (0.34 m/s^2) and the disturbance (0.5 m/s^2), together
   // 0.84 m/s^2, through the soft PX4 loops: quasi-statically 0.84 / (1.8 * 0.95) = 0.49 m,
   // somewhat more at the reference's 1 rad/s (measured: 0.54 m).
-  for (ControllerTiming timing : {ControllerTiming::kSampled, ControllerTiming::kContinuous}) {
-    SimulationConfig cfg;
-    cfg.timing = timing;
-    const RunResult r = Fly(cfg);
-    ASSERT_TRUE(r.completed()) << r.Describe();
-    const double worst = WorstPositionError(r, 10.0);
-    std::printf("  paper flight, %s: worst |e| after 10 s = %.3g m\n", TimingName(timing), worst);
-    EXPECT_LT(worst, 0.75);
-  }
+  testing::ExpectTracksUnderBothTimings<PidCascadeController>(SimulationConfig{}, 10.0, 0.75,
+                                                              "paper flight");
 }
 
 }  // namespace

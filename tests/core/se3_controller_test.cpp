@@ -12,9 +12,8 @@
 #include <cstdio>
 #include <functional>
 
+#include "flight_helpers.hpp"
 #include "quadsmc/common/validation.hpp"
-#include "quadsmc/model/euler_rate_model.hpp"
-#include "quadsmc/simulation/closed_loop.hpp"
 #include "quadsmc/simulation/concepts.hpp"
 #include "test_helpers.hpp"
 
@@ -312,40 +311,9 @@ TEST(Se3RotorLimits, LargestRecoveredRollIsMeasured) {
 // ---------------------------------------------------------------------------------------------
 // Flights of the paper's plant.
 
-using Loop = ClosedLoop<EulerRateModel, Se3Controller>;
-
-RunResult Fly(const SimulationConfig& cfg, const Se3Config& c = {}) {
-  cfg.Validate();
-  c.Validate();
-  Loop loop(cfg, EulerRateModel(cfg.plant, cfg.model),
-            Se3Controller(c, cfg.nominal, cfg.model.yaw_input_coefficient), "se3");
-  loop.Reset();
-  return loop.Finish();
-}
-
-double WorstPositionError(const RunResult& r, double from, double to) {
-  double worst = 0.0;
-  for (const LogRow& row : r.log)
-    if (row.t >= from && row.t <= to)
-      for (int i = 0; i < 3; ++i) worst = std::max(worst, std::abs(row.error[i]));
-  return worst;
-}
-
 TEST(Se3Flight, HoverIsAnEquilibriumUnderBothTimings) {
-  for (ControllerTiming timing : {ControllerTiming::kSampled, ControllerTiming::kContinuous}) {
-    SimulationConfig cfg;
-    cfg.reference = HoverReference{};
-    cfg.disturbance = {};
-    cfg.initial.position = Vec3(0, 0, 1);
-    cfg.duration = 5.0;
-    cfg.timing = timing;
-    const RunResult r = Fly(cfg);
-    ASSERT_TRUE(r.completed()) << r.Describe();
-    double worst = 0.0;
-    for (const LogRow& row : r.log)
-      for (double e : row.error) worst = std::max(worst, std::abs(e));
-    EXPECT_LT(worst, 1e-12);
-  }
+  // Rounding only: F = m g e3, R_d = I and the hover thrust are exact.
+  testing::ExpectHoverIsAnEquilibrium<Se3Controller>(1e-12);
 }
 
 TEST(Se3Flight, TracksTheHelixUnderBothTimings) {
@@ -354,21 +322,8 @@ TEST(Se3Flight, TracksTheHelixUnderBothTimings) {
   // 0.54 m/s that is 0.09 m/s^2, which the position loop (K_p = 6.5 /s^2) turns into 1.4 cm of
   // lag. After 5 s (10 time constants of that loop, poles -2 +- 1.6i /s), every axis stays within
   // 3 cm (measured: 1.1 cm).
-  for (ControllerTiming timing : {ControllerTiming::kSampled, ControllerTiming::kContinuous}) {
-    SimulationConfig cfg;
-    HelixReference helix;
-    helix.climb_rate = 0.2;
-    cfg.reference = helix;
-    cfg.disturbance = {};
-    cfg.duration = 30.0;
-    cfg.timing = timing;
-    const RunResult r = Fly(cfg);
-    ASSERT_TRUE(r.completed()) << r.Describe();
-    const double worst = WorstPositionError(r, 5.0, 30.0);
-    std::printf("  helix, %s: worst |e| after 5 s = %.3g m\n",
-                timing == ControllerTiming::kSampled ? "sampled" : "continuous", worst);
-    EXPECT_LT(worst, 0.03);
-  }
+  testing::ExpectTracksUnderBothTimings<Se3Controller>(testing::HelixExperiment(30.0), 5.0, 0.03,
+                                                       "helix");
 }
 
 TEST(Se3Flight, FliesThePaperFlight) {
@@ -376,16 +331,8 @@ TEST(Se3Flight, FliesThePaperFlight) {
   // timings and stays within 15 cm of the reference after the first 5 s. Through K_p = 6.5 /s^2,
   // the disturbance's 0.5 m/s^2 costs 7.7 cm and the unmodelled drag at 2 m/s (0.34 m/s^2)
   // 5.2 cm: 12.9 cm at worst (measured: 9.6 cm).
-  for (ControllerTiming timing : {ControllerTiming::kSampled, ControllerTiming::kContinuous}) {
-    SimulationConfig cfg;
-    cfg.timing = timing;
-    const RunResult r = Fly(cfg);
-    ASSERT_TRUE(r.completed()) << r.Describe();
-    const double worst = WorstPositionError(r, 5.0, 60.0);
-    std::printf("  paper flight, %s: worst |e| after 5 s = %.3g m\n",
-                timing == ControllerTiming::kSampled ? "sampled" : "continuous", worst);
-    EXPECT_LT(worst, 0.15);
-  }
+  testing::ExpectTracksUnderBothTimings<Se3Controller>(SimulationConfig{}, 5.0, 0.15,
+                                                       "paper flight");
 }
 
 TEST(Se3Config, ValidateNamesTheField) {
