@@ -176,6 +176,48 @@ void Controller(std::ostream& o, const ControllerConfig& c, const VehicleParamet
   o << "```\n\n";
 }
 
+std::string V3(const Vec3& v) { return "(" + F(v[0]) + ", " + F(v[1]) + ", " + F(v[2]) + ")"; }
+
+void Controller(std::ostream& o, const PidConfig& c, const VehicleParameters& n,
+                const ModelOptions& model) {
+  o << "### Controller `" << c.name << "` (kind pid, the PX4 cascade, docs/baselines.md §1)\n\n"
+    << "```\n"
+    << "v_sp = Kp (p_d - p) + v_d,  Kp = " << V3(c.position_gain)
+    << ";  |v_sp,xy| <= " << F(c.max_horizontal_speed) << ", v_sp,z in [-" << F(c.max_descent_rate)
+    << ", " << F(c.max_climb_rate) << "] m/s\n"
+    << "a_sp = Kv (v_sp - v) + Ki int(v_sp - v) - Kd v' + a_d,  Kv = " << V3(c.velocity_p)
+    << ", Ki = " << V3(c.velocity_i) << ", Kd = " << V3(c.velocity_d) << "\n"
+    << "F = m (a_sp + g e3),  m = " << F(n.mass) << ";  tilt <= " << F(c.tilt_limit_deg)
+    << " deg;  |F| in [" << F(c.min_thrust_fraction) << ", 1] x " << F(c.thrust_to_weight)
+    << " m g;  integral clamped at " << F(c.velocity_integral_limit) << " m/s^2 (anti-windup)\n"
+    << "q_d from F and psi_d;  w_sp = K_att 2 sgn(q_e,w) q_e,vec (yaw weight " << F(c.yaw_weight)
+    << "),  K_att = " << V3(c.attitude_gain) << ",  |w_sp| <= " << V3(c.rate_limit_deg_s)
+    << " deg/s\n"
+    << "tau_n = P (w_sp - w) + I int(w_sp - w) - D w',  P = " << V3(c.rate_p)
+    << ", I = " << V3(c.rate_i) << ", D = " << V3(c.rate_d)
+    << ", |I int| <= " << V3(c.rate_integral_limit) << "\n"
+    << "tau = J alpha_ref tau_n,  J = (" << F(n.inertia_x) << ", " << F(n.inertia_y) << ", "
+    << F(n.inertia_z) << "),  alpha_ref = " << V3(c.torque_authority) << " rad/s^2\n"
+    << "u1 = F . R e3,  u2 = tau_x / l,  u3 = tau_y / l,  u4 = tau_z / c,  l = " << F(n.arm_length)
+    << ", c = " << F(model.yaw_input_coefficient) << "\n```\n\n";
+}
+
+void Controller(std::ostream& o, const Se3Config& c, const VehicleParameters& n,
+                const ModelOptions& model) {
+  o << "### Controller `" << c.name
+    << "` (kind se3, Lee, Leok and McClamroch 2010, docs/baselines.md §2)\n\n"
+    << "```\n"
+    << "F = m (-Kp e_x - Kv e_v + a_d + g e3),  m = " << F(n.mass)
+    << ", Kp = " << V3(c.position_gain) << ", Kv = " << V3(c.velocity_gain) << "\n"
+    << "b3d = F / |F|,  b2d = b3d x (cos psi_d, sin psi_d, 0) / |..|,  b1d = b2d x b3d,  "
+       "R_d = [b1d b2d b3d]\n"
+    << "e_R = 1/2 (R_d^T R - R^T R_d)^vee,  e_W = W - R^T R_d W_d\n"
+    << "M = J (-" << F(c.attitude_gain) << " e_R - " << F(c.rate_gain) << " e_W) + W x J W,  J = ("
+    << F(n.inertia_x) << ", " << F(n.inertia_y) << ", " << F(n.inertia_z) << ")\n"
+    << "u1 = F . R e3,  u2 = M_x / l,  u3 = M_y / l,  u4 = M_z / c,  l = " << F(n.arm_length)
+    << ", c = " << F(model.yaw_input_coefficient) << "\n```\n\n";
+}
+
 }  // namespace
 
 void WriteEquations(const scenario::Scenario& s, std::ostream& o) {

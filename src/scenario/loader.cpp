@@ -198,6 +198,37 @@ void ReadControllerFields(Reader& c, ControllerConfig& k, const SimulationConfig
            Field{"max_desired_tilt", &K::max_desired_tilt, LeftOpen(0.0, 0.5 * kPi)});
 }
 
+void ReadControllerFields(Reader& c, PidConfig& k, const SimulationConfig&) {
+  using K = PidConfig;
+  c.Fields(k, Field{"position_gain", &K::position_gain, kPositive},
+           Field{"velocity_p", &K::velocity_p, kPositive},
+           Field{"velocity_i", &K::velocity_i, kNonNegative},
+           Field{"velocity_d", &K::velocity_d, kNonNegative},
+           Field{"velocity_integral_limit", &K::velocity_integral_limit, kPositive},
+           Field{"max_horizontal_speed", &K::max_horizontal_speed, kPositive},
+           Field{"max_climb_rate", &K::max_climb_rate, kPositive},
+           Field{"max_descent_rate", &K::max_descent_rate, kPositive},
+           Field{"tilt_limit_deg", &K::tilt_limit_deg, Open(0.0, 90.0)},
+           Field{"thrust_to_weight", &K::thrust_to_weight, Greater(1.0)},
+           Field{"min_thrust_fraction", &K::min_thrust_fraction, Closed(0.0, 1.0)},
+           Field{"horizontal_thrust_margin", &K::horizontal_thrust_margin, Closed(0.0, 1.0)},
+           Field{"attitude_gain", &K::attitude_gain, kPositive},
+           Field{"yaw_weight", &K::yaw_weight, LeftOpen(0.0, 1.0)},
+           Field{"rate_limit_deg_s", &K::rate_limit_deg_s, kPositive},
+           Field{"rate_p", &K::rate_p, kNonNegative}, Field{"rate_i", &K::rate_i, kNonNegative},
+           Field{"rate_d", &K::rate_d, kNonNegative},
+           Field{"rate_integral_limit", &K::rate_integral_limit, kPositive},
+           Field{"torque_authority", &K::torque_authority, kPositive});
+}
+
+void ReadControllerFields(Reader& c, Se3Config& k, const SimulationConfig&) {
+  using K = Se3Config;
+  c.Fields(k, Field{"position_gain", &K::position_gain, kPositive},
+           Field{"velocity_gain", &K::velocity_gain, kPositive},
+           Field{"attitude_gain", &K::attitude_gain, kPositive},
+           Field{"rate_gain", &K::rate_gain, kPositive});
+}
+
 // The preset a [[controllers]] table starts from: `preset`, or the kind's default (the SMC
 // kind's is the one named after its law).
 struct ChosenPreset {

@@ -41,7 +41,7 @@ class PaperScenario : public ::testing::Test {
   static const ControllerReport& Asosmc() { return report_.controllers[2]; }
 
   static inline SimulationConfig sim_;
-  static inline std::vector<ControllerConfig> controllers_;
+  static inline std::vector<AnyControllerConfig> controllers_;
   static inline StabilityReport report_;
 };
 
@@ -189,7 +189,7 @@ TEST(Analysis, IsDeterministic) {
   sim.duration = 5.0;
   StabilityOptions o;
   o.reduced.horizon = 5.0;
-  const std::vector<ControllerConfig> c = {AsosmcTable2()};
+  const std::vector<AnyControllerConfig> c = {AsosmcTable2()};
   std::ostringstream a, b;
   cli::WriteStabilityJson(AnalyzeStability(sim, c, o), a);
   cli::WriteStabilityJson(AnalyzeStability(sim, c, o), b);

@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "quadsmc/control/cascade_controller.hpp"
+#include "quadsmc/control/pid_cascade.hpp"
+#include "quadsmc/control/se3_controller.hpp"
 #include "quadsmc/model/euler_rate_model.hpp"
 #include "quadsmc/simulation/concepts.hpp"
 #include "quadsmc/simulation/simulation_config.hpp"
@@ -28,8 +30,8 @@ struct TypeList {};
 
 /// Every plant model. The first is the default.
 using PlantModels = TypeList<EulerRateModel>;
-/// Every controller kind.
-using ControllerModels = TypeList<CascadeController>;
+/// Every controller kind. The first is the default of a [[controllers]] table.
+using ControllerModels = TypeList<CascadeController, PidCascadeController, Se3Controller>;
 
 template <class... T>
 constexpr bool AllPlantModels(TypeList<T...>) {
@@ -102,12 +104,31 @@ inline CascadeController MakeController(std::type_identity<CascadeController>,
   return CascadeController(c, s.nominal, s.model.yaw_input_coefficient);
 }
 
-/// The named presets of each controller kind (`quadsmc list`, the conformance tests).
+inline PidCascadeController MakeController(std::type_identity<PidCascadeController>,
+                                           const SimulationConfig& s, const PidConfig& c) {
+  return PidCascadeController(c, s.nominal, s.model.yaw_input_coefficient);
+}
+
+inline Se3Controller MakeController(std::type_identity<Se3Controller>, const SimulationConfig& s,
+                                    const Se3Config& c) {
+  return Se3Controller(c, s.nominal, s.model.yaw_input_coefficient);
+}
+
+/// The named presets of each controller kind (`quadsmc list`, the conformance tests). Preset
+/// names are unique across kinds.
 inline std::vector<ControllerConfig> ControllerPresets(std::type_identity<CascadeController>) {
   std::vector<ControllerConfig> presets;
   for (const std::string& name : ControllerPresetNames())
     presets.push_back(*ControllerPreset(name));
   return presets;
+}
+/// PX4's default gains, the rate loop scaled by inertia (docs/baselines.md §1).
+inline std::vector<PidConfig> ControllerPresets(std::type_identity<PidCascadeController>) {
+  return {PidConfig{}};
+}
+/// RotorPy's gains (docs/baselines.md §2).
+inline std::vector<Se3Config> ControllerPresets(std::type_identity<Se3Controller>) {
+  return {Se3Config{}};
 }
 
 /// Every preset of every controller kind, in registry order (preset names are unique across
