@@ -149,6 +149,11 @@ Metrics MetricsAccumulator::Finish() const {
   return out;
 }
 
+std::size_t MetricsAccumulator::PeakBytes(std::size_t expected_samples) {
+  return expected_samples * sizeof(decltype(inputs_)::value_type) +
+         spectrum::WorkBytes(expected_samples);
+}
+
 Metrics ComputeMetrics(const std::vector<LogRow>& log, const std::vector<MetricWindow>& windows,
                        const MetricsConfig& config, const StepSpec& step, double sample_period,
                        double duration) {

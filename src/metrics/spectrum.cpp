@@ -89,13 +89,19 @@ fftw_plan CachedPlan(std::size_t n, const Buffers& b) {
   return p;
 }
 
+// Work arrays per thread, kept between calls up to 2^21 points (32 MiB): repeated runs touch
+// no fresh pages (a first touch costs ~16 us per 4 KiB page on the benchmark VM).
+constexpr std::size_t kKeptWorkLength = std::size_t{1} << 21;
+
+/// Bytes of the Buffers of one transform length.
+std::size_t BufferBytes(std::size_t n) {
+  return n * sizeof(double) + (n / 2 + 1) * sizeof(fftw_complex);
+}
+
 /// Sums of |X_k|^2 of v_j = x[j stride] - mean (j < count), 0 for count <= j < N: over the bins
 /// k = 1..N/2 (`total`) and over k = first_high..N/2 (`high`).
 void PowerSums(const double* x, std::size_t count, std::size_t stride, double mean, std::size_t n,
                std::size_t first_high, double& total, double& high) {
-  // Work arrays per thread, kept between calls up to 2^21 points (32 MiB): repeated runs touch
-  // no fresh pages (a first touch costs ~16 us per 4 KiB page on the benchmark VM).
-  constexpr std::size_t kKeptWorkLength = std::size_t{1} << 21;
   thread_local Buffers kept;
   Buffers local;
   Buffers* b = &kept;
@@ -141,6 +147,13 @@ double Mean(const double* x, std::size_t n, std::size_t stride) {
 }
 
 }  // namespace
+
+std::size_t WorkBytes(std::size_t n) {
+  const std::size_t padded = PaddedLength(n);
+  // Beyond the kept length the call allocates its own arrays beside the kept ones.
+  return padded > kKeptWorkLength ? BufferBytes(padded) + BufferBytes(kKeptWorkLength)
+                                  : BufferBytes(padded);
+}
 
 double ShareWithMean(const double* x, std::size_t n, std::size_t stride, double mean,
                      double sample_period, double cutoff_hz) {

@@ -12,4 +12,8 @@ namespace quadsmc::spectrum {
 double ShareWithMean(const double* x, std::size_t n, std::size_t stride, double mean,
                      double sample_period, double cutoff_hz);
 
+/// Heap bytes ShareWithMean allocates at most for a signal of n samples: the work arrays of the
+/// padded length, and those kept per thread from earlier calls.
+std::size_t WorkBytes(std::size_t n);
+
 }  // namespace quadsmc::spectrum

@@ -5,6 +5,7 @@
 
 #include "internal.hpp"
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/metrics/metrics.hpp"
 #include "quadsmc/scenario/names.hpp"
 #include "quadsmc/scenario/number_domain.hpp"
 #include "quadsmc/simulation/registry.hpp"
@@ -289,6 +290,10 @@ std::uint64_t Scenario::LogBytes() const {
          static_cast<std::uint64_t>(controllers.size());
 }
 
+std::uint64_t Scenario::MetricsBytes() const {
+  return MetricsAccumulator::PeakBytes(simulation.StepCount() + 1);
+}
+
 DisturbanceSpec BuildDisturbance(const DisturbanceSource& source) {
   DisturbanceSpec d;
   if (source.preset == kDisturbancePresetPaper)
@@ -408,17 +413,27 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
     throw MakeError(s.source, detail::LocateNode(table, key), key, e.value(), e.allowed());
   }
 
-  // A run whose logs would not fit the memory limit is an error up front.
-  const double need_mib = static_cast<double>(s.LogBytes()) / (1024.0 * 1024.0);
+  // A run whose buffers would not fit the memory limit is an error up front: every buffer that
+  // grows with the run's length counts, the logs and the metrics' history alike.
+  constexpr double kMiB = 1024.0 * 1024.0;
+  const double log_mib = static_cast<double>(s.LogBytes()) / kMiB;
+  const double metrics_mib = static_cast<double>(s.MetricsBytes()) / kMiB;
+  const double need_mib = log_mib + metrics_mib;
   if (need_mib > s.output.memory_limit_mib) {
     const toml::node* where = detail::LocateNode(table, "output.memory_limit_mib");
-    throw MakeError(
-        s.source, where, "output.memory_limit_mib", FormatDouble(s.output.memory_limit_mib),
-        ">= " + FormatDouble(std::ceil(need_mib)) + " MiB, what the logs need (" +
-            std::to_string(sim.LogRowCount()) + " rows x " + std::to_string(sizeof(LogRow)) +
-            " bytes x " + std::to_string(s.controllers.size()) +
-            " controllers); or raise output.log_every, shorten "
-            "simulation.duration, or set output.csv = false");
+    std::string detail = ">= " + FormatDouble(std::ceil(need_mib)) + " MiB, what the run needs (";
+    if (sim.keep_log)
+      detail += "logs " + FormatDouble(std::ceil(log_mib)) +
+                " MiB: " + std::to_string(sim.LogRowCount()) + " rows x " +
+                std::to_string(sizeof(LogRow)) + " bytes x " +
+                std::to_string(s.controllers.size()) + " controllers; ";
+    detail += "metrics " + FormatDouble(std::ceil(metrics_mib)) + " MiB: the spectral share's " +
+              "history and FFT of " + std::to_string(sim.StepCount() + 1) + " steps); or " +
+              (sim.keep_log ? "raise output.log_every, " : "") +
+              "shorten simulation.duration, lengthen simulation.step" +
+              (sim.keep_log ? ", or set output.csv = false" : "");
+    throw MakeError(s.source, where, "output.memory_limit_mib",
+                    FormatDouble(s.output.memory_limit_mib), detail);
   }
   return s;
 }

@@ -171,11 +171,11 @@ const std::vector<InvalidCase>& Cases() {
       {"log_beyond_memory_limit",
        "[output]\nmemory_limit_mib = 0.5\n",
        {},
-       {"output.memory_limit_mib = 0.5", "MiB, what the logs need"}},
+       {"output.memory_limit_mib = 0.5", "MiB, what the run needs (logs "}},
       {"log_beyond_default_limit",
        "[simulation]\nstep = 0.00001\n",
        {"--set", "simulation.duration=2000"},
-       {"output.memory_limit_mib = 2048", "what the logs need"},
+       {"output.memory_limit_mib = 2048", "what the run needs (logs ", "metrics "},
        false},
       // Malformed TOML and bytes the format rejects.
       {"malformed_toml", "[vehicle\nmass = 1\n", {}, {"malformed TOML"}},

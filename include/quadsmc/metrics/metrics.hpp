@@ -87,6 +87,11 @@ class MetricsAccumulator {
   void Add(const LogRow& row);
   Metrics Finish() const;
 
+  /// Heap bytes an accumulator of `expected_samples` holds at its peak (in Finish): the input
+  /// history the spectral share is computed from and the FFT work arrays of a window that long.
+  /// A run's memory check counts them (they grow with the run's length, log or no log).
+  static std::size_t PeakBytes(std::size_t expected_samples);
+
  private:
   // Per-window sums as arrays over the axes and inputs (each sample's |e|, |e| h,
   // t |e| h, e^2 and u^2 h are computed once and added to every window that contains it).

@@ -81,6 +81,10 @@ struct Scenario {
   std::filesystem::path OutputDirectory() const;
   /// Bytes the kept logs of every controller need: LogRowCount * sizeof(LogRow) * controllers.
   std::uint64_t LogBytes() const;
+  /// Bytes the metrics of one flight hold at their peak, kept log or not: the input history of
+  /// the spectral share and its FFT work arrays (MetricsAccumulator::PeakBytes; the flights of
+  /// `quadsmc run` follow one another, so one flight's at a time).
+  std::uint64_t MetricsBytes() const;
 };
 
 /// The disturbance a source describes (the preset's components, then the extra ones).
