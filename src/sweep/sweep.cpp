@@ -6,10 +6,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <mutex>
@@ -86,9 +88,19 @@ void CheckReadBack(const SweepPlan& plan, const SampleResult& r, const std::stri
                           "sweep, or an edited file)");
 }
 
-/// Reads the journal; returns the finished samples and the byte length of its valid prefix.
+/// The lines of `text` from `pos` on (a last line without its newline counts).
+std::uint64_t LinesFrom(std::string_view text, std::size_t pos) {
+  if (pos >= text.size()) return 0;
+  const std::string_view rest = text.substr(pos);
+  return static_cast<std::uint64_t>(std::count(rest.begin(), rest.end(), '\n')) +
+         (rest.back() == '\n' ? 0 : 1);
+}
+
+/// Reads the journal; returns the finished samples and the byte length of its valid prefix, and
+/// in `drop` the rows after it that were not read back.
 std::vector<SampleResult> ReadJournal(const SweepPlan& plan, const Shard& shard,
-                                      const fs::path& path, std::uint64_t* valid_bytes) {
+                                      const fs::path& path, std::uint64_t* valid_bytes,
+                                      JournalDrop* drop) {
   const std::string text = ReadFileText(path);
   const std::string identity = JournalIdentity(plan, shard);
   const std::string header = plan.layout.Header();
@@ -114,15 +126,29 @@ std::vector<SampleResult> ReadJournal(const SweepPlan& plan, const Shard& shard,
   std::size_t pos = l2 + 1;
   *valid_bytes = pos;
   std::vector<bool> seen(plan.spec.samples, false);
+  std::uint64_t line_no = 2;
   while (pos < text.size()) {
+    ++line_no;
+    auto stop = [&](std::string reason) {
+      drop->rows = LinesFrom(text, pos);
+      drop->first_line = line_no;
+      drop->reason = std::move(reason);
+    };
     const std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) break;  // a torn last line
+    if (end == std::string::npos) {
+      stop("has no newline (torn by a kill while it was written)");
+      break;
+    }
     const auto row = JournalRow(std::string_view(text).substr(pos, end - pos));
-    if (!row) break;  // torn or corrupt: it and everything after are run again
+    if (!row) {
+      stop("fails its checksum (torn or edited)");
+      break;  // it and everything after are run again
+    }
     SampleResult r;
     try {
       r = plan.layout.ParseRow(*row);
-    } catch (const std::invalid_argument&) {
+    } catch (const std::invalid_argument& e) {
+      stop(std::string("does not parse: ") + e.what());
       break;
     }
     CheckReadBack(plan, r, path.string());
@@ -144,7 +170,9 @@ class JournalWriter {
  public:
   JournalWriter(const fs::path& path, bool sync) : path_(path), sync_(sync) {
     file_ = std::fopen(path.c_str(), "ab");
-    if (file_ == nullptr) throw SweepIoError("cannot open " + path.string() + " for appending");
+    if (file_ == nullptr)
+      throw SweepIoError("cannot open " + path.string() +
+                         " for appending: " + std::strerror(errno));
   }
   ~JournalWriter() {
     if (file_ != nullptr) std::fclose(file_);
@@ -336,7 +364,9 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options) {
   std::vector<SampleResult> done;
   if (fs::exists(journal)) {
     std::uint64_t valid = 0;
-    done = ReadJournal(plan, shard, journal, &valid);
+    done = ReadJournal(plan, shard, journal, &valid, &outcome.journal_drop);
+    if (outcome.journal_drop.rows > 0 && options.on_journal_drop)
+      options.on_journal_drop(outcome.journal_drop);
     if (valid == 0) {
       fs::remove(journal, ec);
     } else if (valid < fs::file_size(journal)) {

@@ -80,12 +80,22 @@ struct Progress {
   double elapsed_s = 0.0;             ///< wall time since the first new sample started
 };
 
+/// The rows of a journal that a resume could not read back: the first bad line and every line
+/// after it (their samples are flown again).
+struct JournalDrop {
+  std::uint64_t rows = 0;        ///< lines dropped, the bad one included
+  std::uint64_t first_line = 0;  ///< its line number in journal.csv (1 = the identity line)
+  std::string reason;            ///< why it was not read back: "fails its checksum (...)"
+};
+
 struct SweepOptions {
   unsigned threads = 0;  ///< 0: std::thread::hardware_concurrency()
   Shard shard;
   std::filesystem::path out;  ///< output folder (created)
   /// Called from the coordinating thread about twice a second and at the end.
   std::function<void(const Progress&)> on_progress;
+  /// Called once, before any flight, when the journal had rows that could not be read back.
+  std::function<void(const JournalDrop&)> on_journal_drop;
   /// Test hook: stop after this many new samples (0: no limit), leaving the journal as an
   /// interrupted run would. The outputs are not written.
   std::uint64_t stop_after = 0;
@@ -101,6 +111,8 @@ struct SweepOutcome {
   std::uint64_t ran = 0;      ///< samples flown by this call
   double wall_s = 0.0;
   bool finished = true;  ///< false when stop_after stopped it early
+  /// The journal's rows dropped on resume; rows == 0 when every row was read back.
+  JournalDrop journal_drop;
 };
 
 /// Runs the shard's samples that the journal in `options.out` does not hold yet, on a pool of
