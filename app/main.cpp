@@ -1,7 +1,11 @@
 // `quadsmc`: run a scenario file, write outputs a researcher can trust.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
+#include <new>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "build_info.hpp"
@@ -9,6 +13,7 @@
 #include "list_command.hpp"
 #include "plot_step.hpp"
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/scenario/atomic_file.hpp"
 #include "run_command.hpp"
 #if QUADSMC_HAVE_STABILITY
 #include "stability_cli.hpp"
@@ -24,10 +29,71 @@ using namespace quadsmc::cli;
 namespace sc = quadsmc::scenario;
 
 constexpr const char* kExitCodes =
+    "Exit codes: 0 success; 3 (run) a run diverged, outputs still written; 2 usage or "
+    "scenario error (nothing written); 1 anything else (an I/O error, out of memory). Each "
+    "command's --help lists its own.";
+// Each command's own: it returns only these (1 is what any command returns when a file cannot
+// be written or memory runs out).
+constexpr const char* kRunExitCodes =
     "Exit codes: 0 every run completed; 3 a run diverged (outputs still written); 2 usage or "
-    "scenario error (nothing written); 1 anything else (an I/O error, for instance).";
+    "scenario error (nothing written); 1 anything else (an I/O error, out of memory).";
+constexpr const char* kCheckExitCodes =
+    "Exit codes: 0 the scenario is valid (printed); 2 usage or scenario error; 1 anything else "
+    "(out of memory, for instance).";
+constexpr const char* kListExitCodes =
+    "Exit codes: 0 listed; 2 usage error; 1 anything else (out of memory, for instance).";
+constexpr const char* kEquationsExitCodes =
+    "Exit codes: 0 printed; 2 usage or scenario error; 1 anything else (out of memory, for "
+    "instance).";
+constexpr const char* kPlotExitCodes =
+    "Exit codes: 0 figures (and report) written; 2 usage error (OUTDIR is not the output "
+    "folder of run, sweep or merge); 1 anything else (no Python with matplotlib, the plotting "
+    "script failed).";
 
-int Main(int argc, char** argv) {
+/// The clear form of an allocation failure (std::bad_alloc says nothing of what to change).
+constexpr const char* kOutOfMemory =
+    "out of memory: an allocation failed (std::bad_alloc); the run needs more memory than this "
+    "machine gives it: shorten simulation.duration, lengthen simulation.step, raise "
+    "output.log_every or set output.csv = false (or, for a sweep, use fewer --threads)";
+
+std::string LongName(const std::string& arg) { return arg.substr(0, arg.find('=')); }
+
+/// "did you mean" for a command line CLI11 rejected: an unknown command (the first word that
+/// is not an option) or an unknown --option of the command, with the nearest known name.
+std::optional<std::string> Suggestion(const CLI::App& app, int argc, char** argv) {
+  const CLI::App* command = nullptr;
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    commands.push_back(sub->get_name());
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.empty() || arg[0] == '-') continue;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      if (sub->get_name() == arg) command = sub;
+    if (command != nullptr) break;
+    const std::string near = sc::NearestName(arg, commands);
+    return "unknown command '" + arg + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?");
+  }
+  std::vector<std::string> options;
+  for (const CLI::App* owner : {&app, command}) {
+    if (owner == nullptr) continue;
+    for (const CLI::Option* o : owner->get_options())
+      for (const std::string& n : o->get_lnames()) options.push_back("--" + n);
+  }
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0 || arg.size() == 2) continue;
+    const std::string name = LongName(arg);
+    if (std::find(options.begin(), options.end(), name) != options.end()) continue;
+    const std::string near = sc::NearestName(name, options);
+    return "unknown option '" + name + "'" +
+           (command != nullptr ? " of " + command->get_name() : std::string()) +
+           (near.empty() ? "" : "; did you mean '" + near + "'?");
+  }
+  return std::nullopt;
+}
+
+int Main(int argc, char** argv, bool& json) {
   CLI::App app{"quadsmc: quadrotor sliding-mode control simulations (Kim et al. 2023, ASOSMC).",
                "quadsmc"};
   app.footer(kExitCodes);
@@ -35,7 +101,7 @@ int Main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("quadsmc ") + build::kVersion + " (git " +
                                         build::kGitCommit +
                                         (build::kGitDirty ? ", with uncommitted changes)" : ")"));
-  bool quiet = false, json = false;
+  bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.add_flag("--json", json, "machine-readable summary on stdout");
   app.fallthrough();
@@ -52,7 +118,7 @@ int Main(int argc, char** argv) {
   run_cmd->add_option("-s,--set", run.overrides,
                       "override a scenario key: key.path=value (repeatable; same validation)");
   AddPlotOptions(*run_cmd, run.no_plot, run.python);
-  run_cmd->footer(kExitCodes);
+  run_cmd->footer(kRunExitCodes);
 
   std::string check_file;
   std::vector<std::string> check_overrides;
@@ -62,9 +128,11 @@ int Main(int argc, char** argv) {
       "accepts).");
   check_cmd->add_option("FILE", check_file, "scenario file")->required();
   check_cmd->add_option("-s,--set", check_overrides, "override a scenario key: key.path=value");
+  check_cmd->footer(kCheckExitCodes);
 
   CLI::App* list_cmd = app.add_subcommand(
       "list", "List the presets, controllers, integrators, references, disturbances and options.");
+  list_cmd->footer(kListExitCodes);
 
   std::string eq_file;
   std::vector<std::string> eq_overrides;
@@ -74,6 +142,7 @@ int Main(int argc, char** argv) {
       "substituted (default: the paper scenario's defaults).");
   eq_cmd->add_option("FILE", eq_file, "scenario file (optional)");
   eq_cmd->add_option("-s,--set", eq_overrides, "override a scenario key: key.path=value");
+  eq_cmd->footer(kEquationsExitCodes);
 
   std::string plot_dir, plot_python;
   CLI::App* plot_cmd = app.add_subcommand(
@@ -88,6 +157,7 @@ int Main(int argc, char** argv) {
   plot_cmd->add_option("--python", plot_python,
                        "Python interpreter (default: found at build "
                        "time, or $QUADSMC_PYTHON)");
+  plot_cmd->footer(kPlotExitCodes);
 
 #if QUADSMC_HAVE_STABILITY
   StabilityCommandOptions stab_opts;
@@ -110,7 +180,14 @@ int Main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    const std::optional<std::string> suggestion = Suggestion(app, argc, argv);
+    if (suggestion && suggestion->starts_with("unknown command")) {
+      // CLI11 says only "A subcommand is required" for a misspelt command.
+      std::cerr << "quadsmc: " << *suggestion << "\nRun with --help for more information.\n";
+      return kExitUsage;
+    }
     app.exit(e);
+    if (suggestion) std::cerr << "quadsmc: " << *suggestion << "\n";
     return kExitUsage;
   }
 
@@ -181,8 +258,14 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // SIGINT and SIGTERM remove the temporaries of the files being written.
+  sc::InstallTemporaryCleanup();
+  bool json = false;
   try {
-    return Main(argc, argv);
+    return Main(argc, argv, json);
+  } catch (const std::bad_alloc&) {
+    PrintError(std::cerr, json, std::cout, kOutOfMemory, kExitFailure);
+    return kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "quadsmc: error: " << e.what() << "\n";
     return kExitFailure;

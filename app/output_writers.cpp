@@ -1,14 +1,19 @@
 #include "output_writers.hpp"
 
+#include <unistd.h>
+
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
 #include <array>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <functional>
+#include <ostream>
 
 #include "build_info.hpp"
 #include "quadsmc/metrics/metric_names.hpp"
@@ -249,6 +254,64 @@ json ManifestJson(const scenario::Scenario& s, const std::vector<RunRecord>& run
   m["options"] = options;
   m["files"] = context.files;
   return m;
+}
+
+std::optional<std::string> OutputFolderProblem(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::absolute(dir, ec);
+  if (ec) return "cannot resolve the output folder '" + dir.string() + "': " + ec.message();
+  auto not_writable = [](const std::filesystem::path& folder) -> std::optional<std::string> {
+    if (::access(folder.c_str(), W_OK | X_OK) == 0) return std::nullopt;
+    return std::string(std::strerror(errno));
+  };
+  if (std::filesystem::exists(p, ec)) {
+    if (!std::filesystem::is_directory(p, ec))
+      return "output folder '" + dir.string() + "' exists and is not a folder";
+    if (auto reason = not_writable(p))
+      return "output folder '" + dir.string() + "' is not writable: " + *reason;
+    return std::nullopt;
+  }
+  for (std::filesystem::path a = p.parent_path(); !a.empty(); a = a.parent_path()) {
+    if (std::filesystem::exists(a, ec)) {
+      if (!std::filesystem::is_directory(a, ec))
+        return "cannot create output folder '" + dir.string() + "': '" + a.string() +
+               "' is not a folder";
+      if (auto reason = not_writable(a))
+        return "cannot create output folder '" + dir.string() + "': '" + a.string() +
+               "' is not writable: " + *reason;
+      return std::nullopt;
+    }
+    if (a == a.parent_path()) break;
+  }
+  return "cannot create output folder '" + dir.string() + "'";
+}
+
+FolderKind FolderKindOf(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir / "sweep.json", ec) ||
+      std::filesystem::exists(dir / "journal.csv", ec))
+    return FolderKind::kSweep;
+  if (std::filesystem::exists(dir / "manifest.json", ec)) return FolderKind::kRun;
+  return FolderKind::kOther;
+}
+
+std::string ForeignFolderProblem(const std::filesystem::path& dir, FolderKind writer) {
+  const FolderKind kind = FolderKindOf(dir);
+  if (kind == FolderKind::kOther || kind == writer) return "";
+  const bool sweep = kind == FolderKind::kSweep;
+  std::error_code ec;
+  const char* evidence = !sweep                                            ? "manifest.json"
+                         : std::filesystem::exists(dir / "sweep.json", ec) ? "sweep.json"
+                                                                           : "journal.csv";
+  return "'" + dir.string() + "' is the output folder of a quadsmc " + (sweep ? "sweep" : "run") +
+         " (it holds " + evidence + "); a " + (sweep ? "run" : "sweep") +
+         " writes into a folder of its own: choose another --out";
+}
+
+void PrintError(std::ostream& err, bool json_mode, std::ostream& out, const std::string& message,
+                int code) {
+  err << "quadsmc: " << message << "\n";
+  if (json_mode) out << json{{"error", message}, {"exit_code", code}}.dump(2) << "\n";
 }
 
 }  // namespace quadsmc::cli

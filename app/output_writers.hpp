@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <iosfwd>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -61,5 +63,24 @@ bool WindowComplete(const RunRecord& run);
 
 /// The current UTC time as ISO 8601 with a "Z" suffix.
 std::string UtcNowIso8601();
+
+/// Why `dir` cannot be an output folder (exists and is not a folder, or it or the folder it
+/// would be created in cannot be written, with the system's reason), or nullopt. `run` and
+/// `sweep` check it before any flight: exit code 2, nothing written.
+std::optional<std::string> OutputFolderProblem(const std::filesystem::path& dir);
+
+/// What wrote an output folder: `quadsmc run` (manifest.json), `quadsmc sweep` or `merge`
+/// (sweep.json, or a journal.csv of a sweep under way), or neither (absent, empty, other files).
+enum class FolderKind { kOther, kRun, kSweep };
+FolderKind FolderKindOf(const std::filesystem::path& dir);
+
+/// Names what `dir` holds when it belongs to the other kind of job: "the output folder of a
+/// quadsmc sweep (sweep.json)". "" when `dir` may be written by a job of kind `writer`.
+std::string ForeignFolderProblem(const std::filesystem::path& dir, FolderKind writer);
+
+/// An error on `err` ("quadsmc: MESSAGE"), and, with `json_mode`, the {"error", "exit_code"}
+/// object on `out`.
+void PrintError(std::ostream& err, bool json_mode, std::ostream& out, const std::string& message,
+                int code);
 
 }  // namespace quadsmc::cli

@@ -3,11 +3,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -84,37 +86,53 @@ class Progress {
   Clock::time_point started_;
 };
 
-/// Nothing is written when the output folder cannot be: checked before any run.
-std::optional<std::string> OutputFolderProblem(const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::path p = std::filesystem::absolute(dir, ec);
-  if (ec) return "cannot resolve the output folder '" + dir.string() + "'";
-  if (std::filesystem::exists(p, ec)) {
-    if (!std::filesystem::is_directory(p, ec))
-      return "output folder '" + dir.string() + "' exists and is not a folder";
-    if (::access(p.c_str(), W_OK | X_OK) != 0)
-      return "output folder '" + dir.string() + "' is not writable";
-    return std::nullopt;
+namespace fs = std::filesystem;
+
+/// What the plotting step writes into a run folder (tools/plot/quadsmc_plot.py).
+constexpr std::array<const char*, 2> kPlotFiles = {"report.md", "report.html"};
+constexpr const char* kPlotFolder = "figures";
+
+/// The files of the previous run in `dir`, as its manifest.json lists them (plain names only:
+/// a manifest edited by hand cannot name a file outside the folder). Empty without a manifest.
+std::vector<std::string> PreviousRunFiles(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::ifstream in(dir / "manifest.json", std::ios::binary);
+  if (!in) return names;
+  const json m = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!m.is_object() || !m.contains("files") || !m["files"].is_array()) return names;
+  for (const json& f : m["files"]) {
+    if (!f.is_string()) continue;
+    const std::string name = f.get<std::string>();
+    if (name.empty() || name.front() == '.' || name.find('/') != std::string::npos) continue;
+    names.push_back(name);
   }
-  for (std::filesystem::path a = p.parent_path(); !a.empty(); a = a.parent_path()) {
-    if (std::filesystem::exists(a, ec)) {
-      if (!std::filesystem::is_directory(a, ec))
-        return "cannot create output folder '" + dir.string() + "': '" + a.string() +
-               "' is not a folder";
-      if (::access(a.c_str(), W_OK | X_OK) != 0)
-        return "cannot create output folder '" + dir.string() + "': '" + a.string() +
-               "' is not writable";
-      return std::nullopt;
-    }
-    if (a == a.parent_path()) break;
-  }
-  return "cannot create output folder '" + dir.string() + "'";
+  return names;
 }
 
-void PrintError(std::ostream& err, bool json_mode, std::ostream& out, const std::string& message,
-                int code) {
-  err << "quadsmc: " << message << "\n";
-  if (json_mode) out << json{{"error", message}, {"exit_code", code}}.dump(2) << "\n";
+/// Moves the finished outputs from `stage` into `dir`, replacing the previous run's: its
+/// manifest goes first (a folder without one holds no finished run), then every file it listed
+/// and its figures and report, then the new files come in by rename, the manifest last.
+void ReplaceRunOutputs(const fs::path& dir, const fs::path& stage,
+                       const std::vector<std::string>& files) {
+  const bool had_run = fs::exists(dir / "manifest.json");
+  std::vector<std::string> stale = PreviousRunFiles(dir);
+  std::error_code ec;
+  fs::remove(dir / "manifest.json", ec);
+  if (had_run) {
+    for (const char* f : kPlotFiles) stale.emplace_back(f);
+    fs::remove_all(dir / kPlotFolder, ec);
+  }
+  for (const std::string& name : stale) {
+    if (std::find(files.begin(), files.end(), name) != files.end()) continue;  // replaced below
+    if (fs::is_directory(fs::symlink_status(dir / name, ec))) continue;
+    fs::remove(dir / name, ec);
+  }
+  for (const std::string& name : files) {
+    fs::rename(stage / name, dir / name, ec);
+    if (ec)
+      throw IoError("cannot move " + (stage / name).string() + " to " + (dir / name).string() +
+                    ": " + ec.message());
+  }
 }
 
 }  // namespace
@@ -304,6 +322,15 @@ int RunCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     PrintError(err, options.json, out, *problem, kExitUsage);
     return kExitUsage;
   }
+  if (const std::string foreign = ForeignFolderProblem(dir, FolderKind::kRun); !foreign.empty()) {
+    PrintError(err, options.json, out, foreign, kExitUsage);
+    return kExitUsage;
+  }
+  if (fs::is_directory(dir))
+    for (const std::string& name : scenario::RemoveStaleTemporaries(dir))
+      if (!options.quiet)
+        err << "quadsmc: removed " << (dir / name).string()
+            << ", a temporary of an interrupted run\n";
 
   // The flights, one after another in scenario order (deterministic by construction).
   std::vector<RunRecord> runs;
@@ -331,32 +358,50 @@ int RunCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     }
   }
 
-  // The outputs: each file complete under a temporary name, then renamed.
+  // The outputs: each file complete under a temporary name in a staging folder inside `dir`,
+  // then moved into place in place of the previous run's (ReplaceRunOutputs).
   ManifestContext ctx;
   ctx.start_time_utc = start_time;
   ctx.command_line = options.command_line;
   ctx.overrides = options.overrides;
+  const fs::path stage = dir / scenario::TemporaryName("run");
   try {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw IoError("cannot create output folder " + dir.string() + ": " + ec.message());
+    scenario::TemporaryPath stage_registered(stage, /*folder=*/true);
+    fs::create_directory(stage, ec);
+    if (ec) throw IoError("cannot create " + stage.string() + ": " + ec.message());
+    std::vector<scenario::TemporaryPath> staged;
+    auto write = [&](const std::string& name, const auto& content) {
+      staged.emplace_back(stage / name);
+      WriteFileAtomically(stage, name, content);
+      ctx.files.push_back(name);
+    };
     if (s.output.csv) {
-      for (const RunRecord& run : runs) {
-        const std::string name = run.result.controller + ".csv";
-        WriteFileAtomically(dir, name, [&run](std::FILE* f) { return WriteLogCsv(f, run.result); });
-        ctx.files.push_back(name);
-      }
+      for (const RunRecord& run : runs)
+        write(run.result.controller + ".csv",
+              [&run](std::FILE* f) { return WriteLogCsv(f, run.result); });
     }
-    WriteFileAtomically(dir, "metrics.json", MetricsJson(s, runs).dump(2) + "\n");
-    ctx.files.push_back("metrics.json");
-    WriteFileAtomically(dir, "metrics.csv", MetricsCsv(runs, s));
-    ctx.files.push_back("metrics.csv");
+    write("metrics.json", MetricsJson(s, runs).dump(2) + "\n");
+    write("metrics.csv", MetricsCsv(runs, s));
     ctx.files.push_back("manifest.json");
-    WriteFileAtomically(dir, "manifest.json", ManifestJson(s, runs, ctx).dump(2) + "\n");
+    staged.emplace_back(stage / "manifest.json");
+    WriteFileAtomically(stage, "manifest.json", ManifestJson(s, runs, ctx).dump(2) + "\n");
+    ReplaceRunOutputs(dir, stage, ctx.files);
+    fs::remove(stage, ec);
+  } catch (const std::bad_alloc&) {
+    std::error_code ec;
+    fs::remove_all(stage, ec);
+    throw;  // main's handler reports it
   } catch (const IoError& e) {
+    std::error_code ec;
+    fs::remove_all(stage, ec);
     PrintError(err, options.json, out, e.what(), kExitFailure);
     return kExitFailure;
   } catch (const std::exception& e) {
+    std::error_code ec;
+    fs::remove_all(stage, ec);
     PrintError(err, options.json, out, std::string("cannot write the outputs: ") + e.what(),
                kExitFailure);
     return kExitFailure;

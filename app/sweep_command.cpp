@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
+#include "output_writers.hpp"
 #include "plot_step.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/sweep/sweep.hpp"
@@ -24,6 +26,14 @@ std::string Duration(double s) {
   else
     std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
   return buf;
+}
+
+/// The journal rows a resume dropped, in words.
+std::string DropText(const std::filesystem::path& journal, const sweep::JournalDrop& d) {
+  return journal.string() + ": dropped " + std::to_string(d.rows) +
+         (d.rows == 1 ? " row" : " rows") + " from line " + std::to_string(d.first_line) +
+         " on: line " + std::to_string(d.first_line) + " " + d.reason +
+         "; their samples are flown again";
 }
 
 }  // namespace
@@ -48,12 +58,17 @@ CLI::App* AddSweepCommand(CLI::App& app, SweepCommandOptions& o) {
   AddPlotOptions(*cmd, o.no_plot, o.python);
   cmd->footer(
       "Exit codes: 0 the sweep finished (divergences are counted, not errors); 2 usage, scenario "
-      "or sweep error (nothing run); 1 anything else (an I/O error, for instance). Run the same "
-      "command again after an interrupt: it resumes from the journal.");
+      "or sweep error, or an output folder that cannot be written or belongs to a run (nothing "
+      "run); 1 anything else (an I/O error, out of memory). Run the same command again after "
+      "an interrupt: it resumes from the journal.");
   return cmd;
 }
 
 int SweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& err) {
+  auto fail = [&](const std::string& message, int code) {
+    PrintError(err, o.json, out, message, code);
+    return code;
+  };
   try {
     const sweep::SweepPlan plan = sweep::PlanSweepFile(o.file, o.overrides);
     sweep::SweepOptions options;
@@ -62,6 +77,21 @@ int SweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& 
     options.fsync = o.fsync;
     options.out = o.out_dir.empty() ? sweep::DefaultSweepDirectory(plan, options.shard)
                                     : std::filesystem::path(o.out_dir);
+    // The same rule as `quadsmc run`: an output folder that cannot be written, or one of the
+    // other kind of job, is a usage error before any flight.
+    if (auto problem = OutputFolderProblem(options.out)) return fail(*problem, 2);
+    if (const std::string foreign = ForeignFolderProblem(options.out, FolderKind::kSweep);
+        !foreign.empty())
+      return fail(foreign, 2);
+    if (std::filesystem::is_directory(options.out))
+      for (const std::string& name : scenario::RemoveStaleTemporaries(options.out))
+        if (!o.quiet)
+          err << "quadsmc: sweep: removed " << (options.out / name).string()
+              << ", a temporary of an interrupted run\n";
+    const std::filesystem::path journal = options.out / "journal.csv";
+    options.on_journal_drop = [&](const sweep::JournalDrop& d) {
+      err << "quadsmc: sweep: " << DropText(journal, d) << "\n";
+    };
     const bool tty = !o.quiet && ::isatty(STDERR_FILENO) == 1;
     if (tty) {
       options.on_progress = [&err](const sweep::Progress& p) {
@@ -82,7 +112,16 @@ int SweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& 
     if (tty) err << "\n";
     const std::string summary_json = sweep::SummaryJson(r.summary, plan.spec);
     if (o.json) {
-      out << summary_json;
+      if (r.journal_drop.rows == 0) {
+        out << summary_json;  // the bytes of summary.json
+      } else {
+        nlohmann::json j = nlohmann::json::parse(summary_json);
+        j["journal_dropped"] = {{"rows", r.journal_drop.rows},
+                                {"first_line", r.journal_drop.first_line},
+                                {"reason", r.journal_drop.reason},
+                                {"message", DropText(journal, r.journal_drop)}};
+        out << j.dump(2) << "\n";
+      }
     } else if (!o.quiet) {
       out << sweep::SummaryTable(r.summary, plan.spec);
       const unsigned threads = o.threads ? o.threads : std::thread::hardware_concurrency();
@@ -103,17 +142,13 @@ int SweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& 
                      err);
     return 0;
   } catch (const scenario::ScenarioError& e) {
-    err << "quadsmc: " << e.what() << "\n";
-    return 2;
+    return fail(e.what(), 2);
   } catch (const sweep::SweepUsageError& e) {
-    err << "quadsmc: sweep: " << e.what() << "\n";
-    return 2;
+    return fail(std::string("sweep: ") + e.what(), 2);
   } catch (const ValidationError& e) {
-    err << "quadsmc: " << o.file << ": error: " << e.what() << "\n";
-    return 2;
+    return fail(o.file + ": error: " + e.what(), 2);
   } catch (const sweep::SweepIoError& e) {
-    err << "quadsmc: sweep: " << e.what() << "\n";
-    return 1;
+    return fail(std::string("sweep: ") + e.what(), 1);
   }
 }
 
