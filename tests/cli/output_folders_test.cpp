@@ -355,7 +355,9 @@ TEST(OutputFolders, EachCommandsHelpListsOnlyItsOwnExitCodes) {
     const CommandResult h = RunCli({command, "--help"}, d);
     ASSERT_EQ(h.exit_code, 0) << command;
     EXPECT_EQ(ListedExitCodes(h.out), codes) << command << ":\n" << h.out;
-    if (command != "run") EXPECT_FALSE(Contains(h.out, "diverged")) << command;
+    if (command != "run") {
+      EXPECT_FALSE(Contains(h.out, "diverged")) << command;
+    }
   }
 }
 
