@@ -74,6 +74,21 @@ class ClaimsTest(unittest.TestCase):
         self.assertIn("z: asosmc", claim.evidence)
         self.assertIn("NOT lowest", claim.evidence)
 
+    def test_claim2_evidence_names_an_axis_held_better_after_the_onset(self):
+        # The whole-run verdict stands, but the evidence must not hide that SOSMC holds z better
+        # once the disturbance is on.
+        self.assertNotIn("after the disturbance onset", claims.claim_position_best(self.m).evidence)
+        mine = win(self.m, "asosmc", "after_disturbance")["axes"]["z"]["rmse"]
+        win(self.m, "sosmc", "after_disturbance")["axes"]["z"]["rmse"] = mine / 10
+        claim = claims.claim_position_best(self.m)
+        self.assertEqual(claim.verdict, R)
+        self.assertIn("after the disturbance onset (window after_disturbance) sosmc holds z "
+                      "better", claim.evidence)
+        self.assertNotIn("holds x better", claim.evidence)
+        # A competitor that did not cover the window is not cited.
+        win(self.m, "sosmc", "after_disturbance")["complete"] = False
+        self.assertNotIn("holds z better", claims.claim_position_best(self.m).evidence)
+
     def test_diverged_asosmc_is_not_reproduced(self):
         run = run_of(self.m, "asosmc")
         run["status"] = "diverged"

@@ -73,9 +73,20 @@ class RealRunTest(cli_support.RenderedTwice, unittest.TestCase, plotcheck.Figure
             md = f.read()
         rows = [line for line in md.splitlines() if re.match(r"\| [1-5] \| .*\(Sec\. ", line)]
         self.assertEqual(len(rows), 5)
+        verdicts = {}
         for row in rows:
             verdict = re.search(r"\*\*(reproduced|not reproduced|not applicable)\*\*", row)
             self.assertIsNotNone(verdict, row)
+            verdicts[row[2]] = verdict.group(1)
+        # What docs/reproduction.md and README.md say of the paper's run: chattering (3) and the
+        # large initial z movement (5) are not reproduced. A change in the model, the gains or the
+        # rules that flips them must update the docs too.
+        self.assertEqual(verdicts["3"], "not reproduced", rows[2])
+        self.assertEqual(verdicts["5"], "not reproduced", rows[4])
+        # Claim 2 holds over the whole run, but its evidence says SOSMC holds z better once the
+        # disturbance is on (docs/model.md §7: mu2 -> 0 removes ASOSMC's integral action).
+        self.assertIn("after the disturbance onset (window after_disturbance) sosmc holds z better",
+                      rows[1])
         with open(os.path.join(self.a, "report.html"), encoding="utf-8") as f:
             html = f.read()
         self.assertEqual(html.count('src="data:image/png;base64,'), len(plotcheck.FIGURES))

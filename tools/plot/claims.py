@@ -182,11 +182,44 @@ def claim_attitude_under_disturbance(metrics: dict) -> Claim:
                  "Sec. 5, Figs. 4-5", rule, verdict, evidence)
 
 
+def _better_after_onset(metrics: dict, axes: tuple) -> str:
+    """Where a competitor holds an axis better than ASOSMC after the disturbance onset.
+
+    The whole-run verdict can hide it (the start-up transient dominates the whole run), so the
+    evidence says it: "" when ASOSMC is lowest on every axis there, or when there is no such window.
+    """
+    asosmc = _pick(metrics, "asosmc")
+    if asosmc is None or _diverged(asosmc):
+        return ""
+    window = "after_disturbance"
+    if _window(asosmc, window) is None:
+        return ""
+    name = asosmc.get("controller")
+    rivals = [r for r in _runs(metrics) if r.get("law") in ("csmc", "sosmc")
+              and window_complete(r, _window(r, window))]
+    parts = []
+    for axis in axes:
+        mine = _axis_stat(asosmc, window, axis, "rmse")
+        if mine is None:
+            continue
+        for r in rivals:
+            value = _axis_stat(r, window, axis, "rmse")
+            if value is not None and value < mine:
+                parts.append(f"{r.get('controller')} holds {axis} better: {_fmt(value)} vs "
+                             f"{name} {_fmt(mine)}")
+    if not parts:
+        return ""
+    return f"; but after the disturbance onset (window {window}) " + "; ".join(parts)
+
+
 def claim_position_best(metrics: dict) -> Claim:
     rule = ("ASOSMC's RMSE over the whole run (window whole) is lower than that of every CSMC "
             "and SOSMC run on x, y and z. A diverged ASOSMC run is not reproduced; a diverged "
-            "competitor counts as worse.")
+            "competitor counts as worse. The evidence also names any axis a competitor holds "
+            "better after the disturbance onset.")
     verdict, evidence = _lowest_on_axes(metrics, "whole", POSITION_AXES, "rmse")
+    if verdict != NOT_APPLICABLE:
+        evidence += _better_after_onset(metrics, POSITION_AXES)
     return Claim("2", "ASOSMC tracks position best", "Sec. 5, Fig. 4; Conclusions", rule,
                  verdict, evidence)
 
