@@ -70,7 +70,7 @@ std::string Fnv1a64(const std::string& s) {
   return buf;
 }
 
-// Runs the paper scenario once for all tests of this file (0.5 s of simulation).
+// Runs the paper scenario once for all tests of this file (its full 60 s of simulation).
 class PaperRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
