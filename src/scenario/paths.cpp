@@ -60,6 +60,13 @@ void Assign(toml::array& a, std::size_t i, toml::node&& value) {
       [&](auto&& v) { a.replace(a.cbegin() + static_cast<std::ptrdiff_t>(i), std::move(v)); });
 }
 
+// An empty table that remembers the --set argument it comes from, so that an error about a
+// table the override creates names that argument, not the scenario file.
+toml::table TableFrom(const std::string& source) {
+  toml::table parsed = toml::parse("t = {}", std::string_view(source));
+  return std::move(*parsed.get("t")->as_table());
+}
+
 }  // namespace
 
 std::vector<PathStep> ParsePath(std::string_view path) {
@@ -196,7 +203,7 @@ void ApplyOverride(toml::table& table, std::string_view path, std::string_view v
         }
         toml::node* next = t->get(*key);
         if (next == nullptr) {
-          t->insert(*key, toml::table{});
+          t->insert(*key, detail::TableFrom(source));
           next = t->get(*key);
         }
         cur = next;
@@ -231,7 +238,7 @@ void ApplyOverride(toml::table& table, std::string_view path, std::string_view v
         }
         toml::node* next = t->get(k);
         if (next == nullptr) {
-          t->insert(k, toml::table{});
+          t->insert(k, detail::TableFrom(source));
           next = t->get(k);
         }
         cur = next;

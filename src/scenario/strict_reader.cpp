@@ -32,14 +32,29 @@ void StrictReader::FailAt(const toml::node* n, std::string_view k, const std::st
   Fail(n, Key(k), n != nullptr ? Text(*n) : "(missing)", allowed, detail);
 }
 
+void StrictReader::RejectIndexed(const toml::node& n, const std::string& key,
+                                 const std::string& allowed) const {
+  const toml::table* t = n.as_table();
+  if (t == nullptr || t->empty()) return;
+  const auto first = t->begin();
+  const std::string k(first->first.str());
+  const toml::node& value = first->second;
+  const bool index = std::all_of(k.begin(), k.end(), [](char c) { return c >= '0' && c <= '9'; });
+  Fail(&value, key + (index ? "[" + k + "]" : "." + k), Text(value), "",
+       key + " takes a single value (" + allowed + "), not " + (index ? "an array" : "a table") +
+           " (did you mean '" + key + "'?)");
+}
+
 double StrictReader::NumberOf(const toml::node& n, const std::string& key, NumberDomain d) const {
   double v = 0.0;
-  if (const auto* f = n.as_floating_point())
+  if (const auto* f = n.as_floating_point()) {
     v = f->get();
-  else if (const auto* i = n.as_integer())
+  } else if (const auto* i = n.as_integer()) {
     v = static_cast<double>(i->get());
-  else
+  } else {
+    RejectIndexed(n, key, "a number, " + d.Describe());
     Fail(&n, key, Text(n), "a number (" + d.Describe() + ")");
+  }
   if (!d.Contains(v)) Fail(&n, key, Text(n), d.Describe());
   return v;
 }
@@ -76,6 +91,7 @@ std::int64_t StrictReader::Integer(std::string_view k, std::int64_t def, std::in
   if (n == nullptr) return def;
   const std::string allowed =
       "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" + note;
+  RejectIndexed(*n, Key(k), allowed);
   const auto* i = n->as_integer();
   if (i == nullptr || i->get() < lo || i->get() > hi) FailAt(n, k, allowed);
   return i->get();
@@ -84,6 +100,7 @@ std::int64_t StrictReader::Integer(std::string_view k, std::int64_t def, std::in
 bool StrictReader::Bool(std::string_view k, bool def) {
   const toml::node* n = Get(k);
   if (n == nullptr) return def;
+  RejectIndexed(*n, Key(k), "true or false");
   if (!n->is_boolean()) FailAt(n, k, "true or false");
   return n->as_boolean()->get();
 }
@@ -91,6 +108,7 @@ bool StrictReader::Bool(std::string_view k, bool def) {
 std::string StrictReader::String(std::string_view k, std::string def) {
   const toml::node* n = Get(k);
   if (n == nullptr) return def;
+  RejectIndexed(*n, Key(k), "a string");
   if (!n->is_string()) FailAt(n, k, "a string");
   return n->as_string()->get();
 }
@@ -108,6 +126,7 @@ std::string StrictReader::Choice(std::string_view k, std::string def,
   std::string list;
   for (std::size_t i = 0; i < allowed.size(); ++i)
     list += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + ("\"" + allowed[i] + "\"");
+  RejectIndexed(*n, Key(k), list);
   if (!n->is_string()) FailAt(n, k, list);
   const std::string v = n->as_string()->get();
   if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {

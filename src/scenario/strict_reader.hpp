@@ -67,6 +67,10 @@ class StrictReader {
   [[noreturn]] void FailAt(const toml::node* n, std::string_view k, const std::string& allowed,
                            std::string_view detail = {}) const;
 
+  /// Fails when `n`, the value of a key that takes one value (`allowed`), is a non-empty table:
+  /// what `--set key[0]=v` or `--set key.x=v` makes of such a key. Returns otherwise.
+  void RejectIndexed(const toml::node& n, const std::string& key, const std::string& allowed) const;
+
   double NumberOf(const toml::node& n, const std::string& key, NumberDomain d) const;
   double Number(std::string_view k, double def, NumberDomain d);
   std::optional<double> OptionalNumber(std::string_view k, NumberDomain d);
@@ -88,6 +92,7 @@ class StrictReader {
     const toml::node* n = Get(k);
     if (n == nullptr) return def;
     const std::string allowed = EnumAllowed<E>();
+    RejectIndexed(*n, Key(k), allowed);
     if (!n->is_string()) Fail(n, Key(k), Text(*n), allowed);
     const std::string v = n->as_string()->get();
     if (auto e = EnumFromName<E>(v)) return *e;

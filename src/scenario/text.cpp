@@ -7,9 +7,9 @@
 // strings and comments, so the pre-scan rejects those inputs with a clear message before toml++
 // ever sees them; fuzz/ checks that what remains cannot crash the parser.
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "internal.hpp"
@@ -299,22 +299,39 @@ toml::table ParseScenarioText(std::string_view text, std::string_view source_nam
 
 toml::table ReadScenarioFile(const std::filesystem::path& path) {
   const std::string name = path.string();
+  auto too_large = [&](const std::string& size) {
+    return ScenarioError(name + ": error: the file is " + size +
+                             " bytes; scenario files are limited to " +
+                             std::to_string(detail::kMaxScenarioBytes) + " bytes",
+                         name, 0, 0, "", "", "");
+  };
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(status))
     throw ScenarioError(name + ": error: cannot read scenario file: it is a directory", name, 0, 0,
                         "", "", "");
+  // The size is refused before a byte is read, so a huge file costs no memory or time.
+  if (std::filesystem::is_regular_file(status)) {
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > detail::kMaxScenarioBytes) throw too_large(std::to_string(size));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
     throw ScenarioError(name + ": error: cannot read scenario file: " + std::strerror(err), name, 0,
                         0, "", "", "");
   }
-  std::ostringstream buf;
-  buf << in.rdbuf();
+  // Read at most one byte past the limit: a file that grows, a pipe or a device has no size to
+  // check first.
+  std::string text(detail::kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad())
     throw ScenarioError(name + ": error: cannot read scenario file (I/O error)", name, 0, 0, "", "",
                         "");
-  return ParseScenarioText(buf.str(), name);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > detail::kMaxScenarioBytes)
+    throw too_large("more than " + std::to_string(detail::kMaxScenarioBytes));
+  return ParseScenarioText(text, name);
 }
 
 }  // namespace quadsmc::scenario
