@@ -27,6 +27,16 @@ constexpr Domain Closed(double lo, double hi) { return {Domain::kClosed, lo, hi}
 constexpr Domain Greater(double lo) { return {Domain::kGreater, lo, 0.0}; }
 constexpr Domain LeftOpen(double lo, double hi) { return {Domain::kLeftOpen, lo, hi}; }
 
+// Every number has a range that keeps the flight finite: values near +-1e300 (or near 0 where a
+// key divides) overflow what the model derives from them at the first step. The bounds are
+// wide (a vehicle of a milligram to a thousand tonnes, gains far above any tuning) and are
+// checked by tests/cli/numeric_ranges_test.cpp at their ends.
+constexpr Domain kGain = Closed(0.0, 1e4);           // reaching gains [m/s^2, rad/s^2 units]
+constexpr Domain kSlope = LeftOpen(0.0, 1e3);        // surface slopes c [1/s]
+constexpr Domain kRate = Closed(-1e3, 1e3);          // angular frequencies, rates [rad/s]
+constexpr Domain kInertia = Closed(1e-12, 1e6);      // [kg m^2]
+constexpr Domain kCoefficient = Closed(1e-15, 1e3);  // rotor thrust and torque coefficients
+
 bool IsSafeName(std::string_view s) {
   if (s.empty() || s.size() > 64 || s == "." || s == "..") return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
@@ -38,14 +48,14 @@ constexpr const char* kSafeNameRule = "1 to 64 characters from A-Z a-z 0-9 _ - .
 
 void ReadVehicleFields(Reader& r, VehicleParameters& p) {
   using V = VehicleParameters;
-  r.Fields(
-      p, Field{"gravity", &V::gravity, kPositive}, Field{"arm_length", &V::arm_length, kPositive},
-      Field{"mass", &V::mass, kPositive}, Field{"inertia_x", &V::inertia_x, kPositive},
-      Field{"inertia_y", &V::inertia_y, kPositive}, Field{"inertia_z", &V::inertia_z, kPositive},
-      Field{"rotor_inertia", &V::rotor_inertia, kNonNegative},
-      Field{"drag", &V::drag, kNonNegative},
-      Field{"thrust_coefficient", &V::thrust_coefficient, kPositive},
-      Field{"torque_coefficient", &V::torque_coefficient, kPositive});
+  r.Fields(p, Field{"gravity", &V::gravity, LeftOpen(0.0, 1e3)},
+           Field{"arm_length", &V::arm_length, LeftOpen(0.0, 100.0)},
+           Field{"mass", &V::mass, Closed(1e-6, 1e6)}, Field{"inertia_x", &V::inertia_x, kInertia},
+           Field{"inertia_y", &V::inertia_y, kInertia}, Field{"inertia_z", &V::inertia_z, kInertia},
+           Field{"rotor_inertia", &V::rotor_inertia, Closed(0.0, 1.0)},
+           Field{"drag", &V::drag, Closed(0.0, 1e3)},
+           Field{"thrust_coefficient", &V::thrust_coefficient, kCoefficient},
+           Field{"torque_coefficient", &V::torque_coefficient, kCoefficient});
 }
 
 VehicleParameters PresetOrFail(Reader& r, std::string_view key, const std::string& def,
@@ -60,9 +70,11 @@ ModelOptions ReadModel(Reader r) {
   ModelOptions m;
   r.Fields(m, Field{"gravity", &O::gravity}, Field{"pitch_gyro", &O::pitch_gyro},
            Field{"yaw_input_coefficient", &O::yaw_input_coefficient});
-  if (m.yaw_input_coefficient == 0.0)
-    r.Fail(r.table().get("yaw_input_coefficient"), r.Key("yaw_input_coefficient"), "0",
-           "non-zero (u4 must act on yaw)");
+  // u4 is divided by it (docs/model.md §6): its size is bounded away from 0 as well as above.
+  if (!(std::abs(m.yaw_input_coefficient) >= 1e-6 && std::abs(m.yaw_input_coefficient) <= 1e6))
+    r.Fail(r.table().get("yaw_input_coefficient"), r.Key("yaw_input_coefficient"),
+           FormatDouble(m.yaw_input_coefficient),
+           "non-zero (u4 must act on yaw), with 1e-06 <= |c| <= 1e+06");
   r.Fields(m, Field{"yaw_drag", &O::yaw_drag}, Field{"disturbance_mode", &O::disturbance_mode});
   Reader mx = r.Sub("mixer");
   using X = decltype(m.mixer);
@@ -104,7 +116,7 @@ ReferenceSpec ReadReference(Reader r) {
     using P = PaperTrajectory;
     PaperTrajectory p;
     r.Fields(p, Field{"amplitude", &P::amplitude},
-             Field{"angular_frequency", &P::angular_frequency},
+             Field{"angular_frequency", &P::angular_frequency, kRate},
              Field{"step_height", &P::step_height}, Field{"step_time", &P::step_time, kNonNegative},
              Field{"yaw", &P::yaw});
     spec = p;
@@ -117,15 +129,15 @@ ReferenceSpec ReadReference(Reader r) {
     using H = HelixReference;
     HelixReference h;
     r.Fields(h, Field{"center", &H::center}, Field{"radius", &H::radius, kPositive},
-             Field{"angular_frequency", &H::angular_frequency}, Field{"climb_rate", &H::climb_rate},
-             Field{"phase", &H::phase}, Field{"yaw", &H::yaw});
+             Field{"angular_frequency", &H::angular_frequency, kRate},
+             Field{"climb_rate", &H::climb_rate}, Field{"phase", &H::phase}, Field{"yaw", &H::yaw});
     spec = h;
   } else {
     using F = FigureEightReference;
     FigureEightReference f;
     r.Fields(f, Field{"center", &F::center}, Field{"amplitude_x", &F::amplitude_x, kPositive},
              Field{"amplitude_y", &F::amplitude_y, kPositive},
-             Field{"angular_frequency", &F::angular_frequency}, Field{"yaw", &F::yaw});
+             Field{"angular_frequency", &F::angular_frequency, kRate}, Field{"yaw", &F::yaw});
     spec = f;
   }
   r.Finish();
@@ -138,7 +150,7 @@ DisturbanceSource ReadDisturbance(Reader r) {
                       {std::string(kDisturbancePresetPaper), std::string(kDisturbancePresetNone)});
   using S = DisturbanceSource;
   r.Fields(d, Field{"onset", &S::onset, kNonNegative}, Field{"time_shifted", &S::time_shifted},
-           Field{"scale", &S::scale});
+           Field{"scale", &S::scale, Closed(-1e3, 1e3)});
   if (const toml::array* a = r.TableArray("components")) {
     for (std::size_t i = 0; i < a->size(); ++i) {
       Reader c(*a->get(i)->as_table(), r.Key("components") + "[" + std::to_string(i) + "]",
@@ -149,8 +161,9 @@ DisturbanceSource ReadDisturbance(Reader r) {
                "missing key (one of " + EnumAllowed<Axis>() + ")");
       using C = DisturbanceComponent;
       c.Fields(comp, Field{"axis", &C::axis}, Field{"shape", &C::shape},
-               Field{"amplitude", &C::amplitude}, Field{"frequency", &C::frequency},
-               Field{"phase", &C::phase}, Field{"start_time", &C::start_time, kNonNegative});
+               Field{"amplitude", &C::amplitude, Closed(-1e3, 1e3)},
+               Field{"frequency", &C::frequency, kRate}, Field{"phase", &C::phase},
+               Field{"start_time", &C::start_time, kNonNegative});
       if (auto end = c.OptionalNumber("end_time", Greater(comp.start_time))) comp.end_time = *end;
       c.Fields(comp, Field{"time_shifted", &C::time_shifted});
       c.Finish();
@@ -168,11 +181,11 @@ ControllerConfig ReadController(Reader& c, const std::string& name, const std::s
   k.law = law;
   k.yaw_drag = model_yaw_drag;  // the controller assumes the plant's form unless told otherwise
   using K = ControllerConfig;
-  c.Fields(k, Field{"surface_slope", &K::surface_slope, kPositive},
-           Field{"switching_gain", &K::switching_gain, kNonNegative},
-           Field{"alpha", &K::alpha, kNonNegative}, Field{"beta", &K::beta, kNonNegative},
-           Field{"gamma", &K::gamma, kNonNegative}, Field{"epsilon", &K::epsilon, Open(0.0, 1.0)},
-           Field{"mu1_form", &K::mu1_form}, Field{"mu2_form", &K::mu2_form});
+  c.Fields(k, Field{"surface_slope", &K::surface_slope, kSlope},
+           Field{"switching_gain", &K::switching_gain, kGain}, Field{"alpha", &K::alpha, kGain},
+           Field{"beta", &K::beta, kGain}, Field{"gamma", &K::gamma, kGain},
+           Field{"epsilon", &K::epsilon, Open(0.0, 1.0)}, Field{"mu1_form", &K::mu1_form},
+           Field{"mu2_form", &K::mu2_form});
   {
     Reader s = c.Sub("mu_shape");
     using M = decltype(k.mu_shape);
@@ -340,7 +353,8 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
     Reader r = root.Sub("initial");
     using I = decltype(sim.initial);
     r.Fields(sim.initial, Field{"position", &I::position}, Field{"velocity", &I::velocity},
-             Field{"euler", &I::euler}, Field{"euler_rates", &I::euler_rates});
+             Field{"euler", &I::euler, Closed(-kPi, kPi)},
+             Field{"euler_rates", &I::euler_rates, kRate});
     r.Finish();
   }
   {
@@ -349,21 +363,40 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
     r.Fields(sim, Field{"integrator", &C::integrator}, Field{"step", &C::step, kPositive},
              Field{"duration", &C::duration, kPositive}, Field{"timing", &C::timing},
              Field{"control_period", &C::control_period, kPositive});
-    // docs/model.md §11: a fixed step that divides the duration and the control period.
+    // docs/model.md §11: a fixed step that divides the duration and the control period. A rule
+    // between two keys points at the one the user wrote (the first one when both or neither).
+    auto blame = [&r](const char* first, const char* second) {
+      return r.Has(first) || !r.Has(second) ? std::string(first) : std::string(second);
+    };
+    auto fail = [&r](const std::string& k, double v, const std::string& allowed) {
+      r.Fail(r.table().get(k), r.Key(k), FormatDouble(v), allowed);
+    };
+    const std::string step = FormatDouble(sim.step), duration = FormatDouble(sim.duration);
     const double n = sim.duration / sim.step;
-    if (!(std::abs(n - std::round(n)) <= 1e-9 * std::max(1.0, n)))
-      r.Fail(r.table().get("step"), "simulation.step", FormatDouble(sim.step),
-             "a whole divisor of simulation.duration (" + FormatDouble(sim.duration) + ")");
-    if (n > 1e9)
-      r.Fail(r.table().get("step"), "simulation.step", FormatDouble(sim.step),
-             "at least simulation.duration / 1e9 (at most 1e9 steps)");
+    if (!(std::abs(n - std::round(n)) <= 1e-9 * std::max(1.0, n) && std::round(n) >= 1.0)) {
+      if (blame("step", "duration") == "step")
+        fail("step", sim.step, "a whole divisor of simulation.duration (" + duration + ")");
+      fail("duration", sim.duration, "a whole multiple of simulation.step (" + step + ")");
+    }
+    if (n > 1e9) {
+      if (blame("step", "duration") == "step")
+        fail("step", sim.step,
+             "at least simulation.duration / 1e9 = " + FormatDouble(sim.duration / 1e9) +
+                 " (at most 1e9 steps in simulation.duration = " + duration + ")");
+      fail("duration", sim.duration,
+           "at most 1e9 x simulation.step = " + FormatDouble(sim.step * 1e9) +
+               " (at most 1e9 steps of simulation.step = " + step + ")");
+    }
     const double k = sim.control_period / sim.step;
     if (sim.timing == ControllerTiming::kSampled &&
-        (!(k >= 1.0 - 1e-9) || !(std::abs(k - std::round(k)) <= 1e-9 * k)))
-      r.Fail(r.table().get("control_period") != nullptr ? r.table().get("control_period")
-                                                        : r.table().get("step"),
-             "simulation.control_period", FormatDouble(sim.control_period),
-             "a whole multiple of simulation.step (" + FormatDouble(sim.step) + ")");
+        (!(k >= 1.0 - 1e-9) || !(std::abs(k - std::round(k)) <= 1e-9 * k))) {
+      if (blame("control_period", "step") == "control_period")
+        fail("control_period", sim.control_period,
+             "a whole multiple of simulation.step (" + step + ")");
+      fail("step", sim.step,
+           "a whole divisor of simulation.control_period (" + FormatDouble(sim.control_period) +
+               ")");
+    }
     r.Finish();
   }
   {

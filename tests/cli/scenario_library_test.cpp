@@ -105,7 +105,7 @@ TEST(ScenarioOverrides, ValuesAreTomlOrPlainWords) {
 TEST(ScenarioOverrides, OverriddenValuesAreValidatedWithTheirSource) {
   const std::string e = ErrorOf([] { FromText("", {"vehicle.mass=-1"}); });
   EXPECT_NE(e.find("(--set vehicle.mass=-1)"), std::string::npos) << e;
-  EXPECT_NE(e.find("vehicle.mass = -1: must be finite and > 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("vehicle.mass = -1: must be in [1e-06, 1e+06]"), std::string::npos) << e;
 }
 
 TEST(ScenarioRoundTrip, EffectiveTomlLoadsBackToTheSameScenario) {
@@ -201,9 +201,9 @@ TEST(ScenarioErrors, MessagesNameFileLineColumnKeyValueAndRange) {
     EXPECT_EQ(e.column(), 8u);
     EXPECT_EQ(e.key_path(), "vehicle.mass");
     EXPECT_EQ(e.value(), "-2.5");
-    EXPECT_EQ(e.allowed(), "finite and > 0");
+    EXPECT_EQ(e.allowed(), "in [1e-06, 1e+06]");
     EXPECT_EQ(std::string(e.what()),
-              "t.toml:3:8: error: vehicle.mass = -2.5: must be finite and > 0");
+              "t.toml:3:8: error: vehicle.mass = -2.5: must be in [1e-06, 1e+06]");
   }
 }
 

@@ -1,0 +1,134 @@
+// Property: every numeric key of the effective paper scenario has a range that keeps the flight
+// finite. Each key (and each array element) is set in turn to +-1e300, +-1e-300 and 0; the
+// scenario must then be rejected (a ScenarioError, exit 2 of `quadsmc run`) or fly its first
+// second with every logged value finite.
+//
+// In process, through the loader and Simulate that `quadsmc run` calls: about 1500 flights, a
+// few seconds here against several minutes as separate processes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli_test_helpers.hpp"
+#include "quadsmc/common/validation.hpp"
+#include "quadsmc/scenario/scenario.hpp"
+#include "quadsmc/simulation/simulation.hpp"
+
+namespace quadsmc::clitest {
+namespace {
+
+namespace sc = quadsmc::scenario;
+
+// A range as the messages write it: "in [lo, hi]", "in (lo, hi]", "in the open interval (lo, hi)".
+const std::regex kInterval(R"(([\[(])([^,\s]+), ([^\])\s]+)([\])]))");
+
+// The key path of every number below `n`: "vehicle.mass", "vehicle.drag[3]",
+// "model.mixer.matrix[1][2]", "controllers.asosmc.beta[2]" (controllers by name, as --set does).
+void NumericKeys(const toml::node& n, const std::string& path, std::vector<std::string>& out) {
+  if (n.is_number()) {
+    out.push_back(path);
+  } else if (const toml::table* t = n.as_table()) {
+    for (const auto& [k, v] : *t)
+      NumericKeys(v, path.empty() ? std::string(k.str()) : path + "." + std::string(k.str()), out);
+  } else if (const toml::array* a = n.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = *a->get(i);
+      const toml::table* element = e.as_table();
+      if (element != nullptr && element->contains("name"))
+        NumericKeys(e, path + "." + element->get("name")->as_string()->get(), out);
+      else
+        NumericKeys(e, path + "[" + std::to_string(i) + "]", out);
+    }
+  }
+}
+
+// What is not finite in the first second of every controller's flight, or "".
+std::string NonFiniteFlight(const sc::Scenario& s) {
+  for (const ControllerConfig& c : s.controllers) {
+    const RunResult r = Simulate(s.simulation, c);
+    if (r.reason == DivergenceReason::kNonFiniteState) return c.name + ": " + r.Describe();
+    for (const LogRow& row : r.log) {
+      // A LogRow is doubles only (a static_assert of log.hpp).
+      const auto* v = reinterpret_cast<const double*>(&row);
+      for (std::size_t i = 0; i < sizeof(LogRow) / sizeof(double); ++i)
+        if (!std::isfinite(v[i]))
+          return c.name + ": a non-finite log value at t = " + FormatDouble(row.t);
+    }
+  }
+  return "";
+}
+
+// The effective scenario of scenarios/paper.toml (what `quadsmc check` prints) for one second,
+// with the disturbance from t = 0 and the z step at 0.5 s, so that their keys act within it.
+toml::table Base() {
+  const sc::Scenario paper = sc::LoadScenario(Source("scenarios/paper.toml"));
+  toml::table t = sc::ParseScenarioText(sc::ScenarioToToml(paper), "effective.toml");
+  for (const char* o : {"simulation.duration=1", "disturbance.onset=0", "reference.step_time=0.5"})
+    sc::ApplyOverrideAssignment(t, o);
+  return t;
+}
+
+TEST(NumericRanges, EveryNumericKeyAtAnExtremeIsRejectedOrFliesFinite) {
+  const toml::table base = Base();
+  {
+    const sc::Scenario s = sc::ScenarioFromTable(base, "base");
+    ASSERT_EQ(NonFiniteFlight(s), "") << "the base itself";
+    ASSERT_EQ(s.controllers.size(), 3u);
+  }
+  std::vector<std::string> keys;
+  NumericKeys(base, "", keys);
+  // [plant] takes the [vehicle] keys; a plant that differs from what the controllers assume is
+  // its own case (the controllers do not cancel it).
+  for (std::size_t i = 0, n = keys.size(); i < n; ++i)
+    if (keys[i].rfind("vehicle.", 0) == 0) keys.push_back("plant." + keys[i].substr(8));
+  ASSERT_GT(keys.size(), 180u) << "the walk found too few keys";
+
+  int rejected = 0, flown = 0;
+  std::set<std::string> edges;  // "key=end" for the closed ends of the ranges the messages state
+  for (const std::string& key : keys) {
+    for (const char* value : {"1e300", "-1e300", "1e-300", "-1e-300", "0"}) {
+      const std::string assignment = key + "=" + value;
+      toml::table t = base;
+      sc::ApplyOverrideAssignment(t, assignment);
+      sc::Scenario s;
+      try {
+        s = sc::ScenarioFromTable(t, "effective.toml");
+      } catch (const sc::ScenarioError& e) {
+        ++rejected;
+        // Exit 2 with a message that names the key it rejects.
+        EXPECT_FALSE(e.key_path().empty()) << assignment << ": " << e.what();
+        std::smatch m;
+        if (e.key_path() == key && std::regex_search(e.allowed(), m, kInterval)) {
+          if (m[1] == "[") edges.insert(key + "=" + m[2].str());
+          if (m[4] == "]") edges.insert(key + "=" + m[3].str());
+        }
+        continue;
+      }
+      ++flown;
+      EXPECT_EQ(NonFiniteFlight(s), "") << "--set " << assignment << " is accepted";
+    }
+  }
+  // Both outcomes occur: the property tests the ranges, not only the loader's rejections.
+  EXPECT_GT(rejected, 0);
+  EXPECT_GT(flown, 0);
+
+  // The ends of each range are accepted and keep the flight finite too.
+  ASSERT_GT(edges.size(), 100u);
+  for (const std::string& assignment : edges) {
+    toml::table t = base;
+    sc::ApplyOverrideAssignment(t, assignment);
+    try {
+      EXPECT_EQ(NonFiniteFlight(sc::ScenarioFromTable(t, "effective.toml")), "")
+          << "--set " << assignment << " (an end of its range)";
+    } catch (const sc::ScenarioError& e) {
+      ADD_FAILURE() << "--set " << assignment << " is an end of its range, but: " << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quadsmc::clitest
