@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "quadsmc/integration/explicit_rk.hpp"
@@ -60,6 +61,122 @@ std::string PointS(const FrozenPointReport& p) {
   return G(p.s, 5);
 }
 
+// ---------------------------------------------------------------- summary
+
+/// One channel in words: what is proven without the disturbance, what with it, what the closed
+/// loop did. Each certificate's assumption is named in its own cell, so that a bound proven for
+/// d = 0 cannot be read as a guarantee against the scenario's disturbance.
+struct ChannelSummary {
+  std::string channel;  ///< "x", or "z step" when the gains are frozen at the z step
+  bool nominal_proven = false;
+  std::optional<double> nominal_time;  ///< T(x0) of the frozen-gain certificate, when there is one
+  std::string nominal;                 ///< d = 0
+  bool perturbed_proven = false;
+  std::string perturbed;    ///< |d'| <= L between the jumps of d
+  std::string closed_loop;  ///< measured, not proven
+};
+
+/// The point a channel is summarised at: the z step where there is one (the z channel starts on
+/// its surface, the step is what it has to reach), else s0.
+const FrozenPointReport& SummaryPoint(const ChannelReport& ch) {
+  for (const auto& p : ch.points)
+    if (p.point == stability::FreezePoint::kStep) return p;
+  return ch.points.front();
+}
+
+const FrozenPointReport* ZeroPoint(const ChannelReport& ch) {
+  for (const auto& p : ch.points)
+    if (p.point == stability::FreezePoint::kZero) return &p;
+  return nullptr;
+}
+
+ChannelSummary SummarizeChannel(const ChannelReport& ch, ReachingLaw law) {
+  ChannelSummary out;
+  const FrozenPointReport& p = SummaryPoint(ch);
+  const FrozenPointReport* zero = ZeroPoint(ch);
+  const bool step = p.point == stability::FreezePoint::kStep;
+  out.channel = std::string(kAxisNames[ch.axis]) + (step ? " step" : "");
+  const std::string at = step ? "at step" : "at s0";
+  // ASOSMC's gains vary with s: a frozen-gain certificate is not a proof for it (docs/model.md §8
+  // item 2), and near s = 0 its integral gain vanishes (item 3).
+  const bool constant_gains = law == ReachingLaw::kSosmc;
+  const auto& l = p.lyapunov;
+  if (!l.certified()) {
+    out.nominal = "none " + at + ": " + std::string(stability::CertificateFailureName(l.failure));
+  } else {
+    out.nominal_time = *l.convergence_time;
+    if (!constant_gains) {
+      out.nominal = "not proven: frozen " + at + ", T = " + G(*l.convergence_time) + " s";
+    } else {
+      out.nominal_proven = true;
+      out.nominal = *l.convergence_time == 0.0
+                        ? "proven: starts on s = 0 (T = 0)"
+                        : "proven: s = 0 by T = " + G(*l.convergence_time) + " s (conservative)";
+    }
+  }
+  const auto& r = p.robustness;
+  const std::string b = "b = " + G(p.gains.gains.b, 3);
+  if (!ch.disturbance.active) {
+    out.perturbed_proven = out.nominal_proven;
+    out.perturbed = "no disturbance on this channel";
+  } else if (!r.necessary_met) {
+    out.perturbed = "cannot hold s = 0: " + b + " <= L = " + G(r.lipschitz, 3);
+  } else if (!r.sufficient_met) {
+    out.perturbed = "not proven: " + b + " < " + G(r.k2_required, 3) + " (MO)";
+  } else if (!constant_gains) {
+    const bool vanishes = zero != nullptr && !zero->robustness.necessary_met;
+    out.perturbed = "not proven: MO met " + at + (vanishes ? ", b -> 0 at s = 0" : "");
+  } else {
+    out.perturbed_proven = out.nominal_proven;
+    out.perturbed = "proven: " + b + " > " + G(r.k2_required, 3) + " (MO)";
+  }
+  if (!ch.closed_loop) {
+    out.closed_loop = "not flown";
+  } else if (const auto& c = *ch.closed_loop; !c.first_reached_at) {
+    out.closed_loop = "never, to " + G(c.window_end) + " s";
+  } else {
+    out.closed_loop =
+        (c.start_time == 0.0 ? "first at " + G(*c.first_reached_at) + " s"
+                             : "first " + G(*c.first_reached_at - c.start_time) + " s after it") +
+        ", " + (c.reached_at ? "held from " + G(*c.reached_at) + " s" : "not held");
+  }
+  return out;
+}
+
+void WriteSummary(const stability::StabilityReport& report, std::ostream& out) {
+  out << "Summary: three separate questions, each under its own assumption (details below).\n"
+         "  d = 0        the reduced channel s' = R with NO disturbance: is s = 0 reached, and by "
+         "when (T)?\n"
+         "  |d'| <= L    the same WITH the scenario's disturbance between its jumps: can s = 0 be "
+         "held?\n"
+         "  closed loop  the scenario flown: when |s| <= "
+      << G(report.options.reaching_tolerance)
+      << " was first reached and from when it held\n"
+         "               (up to the disturbance onset; measured, not proven).\n"
+         "  'proven' is a Lyapunov certificate; it needs constant gains (SOSMC). A bound proven "
+         "for d = 0\n"
+         "  says nothing about the disturbed case. ASOSMC's gains vary with s, and near s = 0 its "
+         "integral\n"
+         "  gain vanishes: its frozen-gain T is no proof (docs/model.md §8 items 2-3).\n\n";
+  out << "  " << Pad("controller", 10) << Pad("channel", 7) << Pad("d = 0", 44)
+      << Pad("|d'| <= L", 44) << "closed loop\n";
+  for (const auto& c : report.controllers) {
+    if (!c.applicable) {
+      out << "  " << Pad(c.name, 10) << Pad("-", 7) << "not applicable (" << ReachingLawName(c.law)
+          << " is not a super-twisting law)\n";
+      continue;
+    }
+    for (const auto& ch : c.channels) {
+      const ChannelSummary s = SummarizeChannel(ch, c.law);
+      out << "  " << Pad(c.name, 10) << Pad(s.channel, 7) << Pad(s.nominal, 44)
+          << Pad(s.perturbed, 44) << s.closed_loop << "\n";
+    }
+  }
+  out << "\nDetails. T(x0) and 'reduced' are the d = 0 case (a reduced run shorter than T cannot "
+         "contradict\nT); 'k2>L', 'MO met', 'reduced+d'' and 'Eq.11+d'' are the |d'| <= L case "
+         "(docs/stability.md).\n";
+}
+
 void WriteChannelTables(const ChannelReport& ch, std::ostream& out) {
   out << "  channel " << kAxisNames[ch.axis] << ": s0 = " << G(ch.s0, 6)
       << "; disturbance: " << ch.disturbance.Describe() << "\n";
@@ -107,7 +224,7 @@ void WriteChannelTables(const ChannelReport& ch, std::ostream& out) {
     } else {
       out << ", not for good";
     }
-    out << "; bound: " << c.bound.Describe() << "\n";
+    out << "; bound (gains frozen at the start): " << c.bound.Describe() << "\n";
   }
 }
 
@@ -191,7 +308,7 @@ json PointJson(const FrozenPointReport& p) {
           {"reaching_law_perturbed", OptMeasureJson(p.reaching_law_perturbed)}};
 }
 
-json ChannelJson(const ChannelReport& ch) {
+json ChannelJson(const ChannelReport& ch, ReachingLaw law) {
   json jumps = json::array();
   for (const auto& j : ch.disturbance.jumps)
     jumps.push_back({{"time", j.time}, {"change", j.change}});
@@ -208,6 +325,15 @@ json ChannelJson(const ChannelReport& ch) {
                 {"text", ch.disturbance.Describe()}}},
               {"points", points},
               {"closed_loop", nullptr}};
+  const ChannelSummary summary = SummarizeChannel(ch, law);
+  out["summary"] = {
+      {"channel", summary.channel},
+      {"without_disturbance",
+       {{"proven", summary.nominal_proven},
+        {"T", summary.nominal_time ? Num(*summary.nominal_time) : json(nullptr)},
+        {"text", summary.nominal}}},
+      {"with_disturbance", {{"proven", summary.perturbed_proven}, {"text", summary.perturbed}}},
+      {"closed_loop", summary.closed_loop}};
   if (ch.closed_loop) {
     const auto& c = *ch.closed_loop;
     out["closed_loop"] = {
@@ -230,6 +356,9 @@ json ChannelJson(const ChannelReport& ch) {
 void WriteStabilityText(const stability::StabilityReport& report, std::ostream& out) {
   out << "quadsmc stability: super-twisting reduced system with frozen gains "
          "(docs/model.md §8; Moreno-Osorio 2008/2012)\n";
+  out << "\n";
+  WriteSummary(report, out);
+  out << "\n";
   for (const auto& n : report.notes) out << "  note: " << n << "\n";
   for (const auto& c : report.controllers) {
     out << "\n== controller " << c.name << " (" << ReachingLawName(c.law) << ") ==\n";
@@ -247,7 +376,7 @@ void WriteStabilityJson(const stability::StabilityReport& report, std::ostream& 
   json controllers = json::array();
   for (const auto& c : report.controllers) {
     json channels = json::array();
-    for (const auto& ch : c.channels) channels.push_back(ChannelJson(ch));
+    for (const auto& ch : c.channels) channels.push_back(ChannelJson(ch, c.law));
     controllers.push_back(
         {{"name", c.name},
          {"law", std::string(ReachingLawName(c.law))},

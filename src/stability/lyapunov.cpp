@@ -159,7 +159,7 @@ std::string FrozenGainAnalysis::Describe() const {
   if (!certified()) return "no finite-time certificate: " + CertificateFailureText(failure);
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6g", *convergence_time);
-  return std::string("finite-time certificate: T(x0) = ") + buf + " s";
+  return std::string("finite-time certificate without disturbance (d = 0): T(x0) = ") + buf + " s";
 }
 
 FrozenGainAnalysis AnalyzeFrozenGains(const FrozenGains& g, const Vec2& x0) {

@@ -325,7 +325,9 @@ StabilityReport AnalyzeStability(const SimulationConfig& sim,
     if (c.law == ReachingLaw::kSosmc) {
       cr.statements.push_back(
           "SOSMC is the plain super-twisting algorithm: its gains are constant, so the frozen-gain "
-          "certificate is the Moreno-Osorio result itself for the reduced channel s' = R + d.");
+          "certificate is the Moreno-Osorio result itself for the reduced channel without "
+          "disturbance (s' = R, d = 0); with the disturbance, only the channels that meet the "
+          "Moreno-Osorio condition (MO met) are certified.");
     } else {
       const bool b_vanishes =
           std::any_of(cr.channels.begin(), cr.channels.end(), [](const auto& ch) {

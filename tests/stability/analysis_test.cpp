@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/stability/stability_analysis.hpp"
@@ -18,6 +20,39 @@ const FrozenPointReport& Point(const ChannelReport& ch, FreezePoint p) {
     if (r.point == p) return r;
   }
   throw std::runtime_error("point not found");
+}
+
+// docs/model.md §8 Eq. 16-20 written out for gains (a, b) frozen and x0 = (s0, 0): P and Q in
+// closed form, their extreme eigenvalues (the smaller from det P = (a^2 + 8 b) / 4 and
+// det Q = a^2 b / 2, free of cancellation), sigma = lmin(P)^{1/2} lmin(Q) / lmax(P),
+// V(x0) = P11 |s0| (xi = (|s0|^{1/2} sgn s0, 0)) and T = 2 V(x0)^{1/2} / sigma.
+double BoundByHand(double a, double b, double s0) {
+  const double p11 = 2.0 * b + a * a / 2.0, p12 = -a / 2.0, p22 = 1.0;
+  const double q11 = a / 2.0 * (2.0 * b + a * a), q12 = -a * a / 2.0, q22 = a / 2.0;
+  const auto largest = [](double m11, double m12, double m22) {
+    return 0.5 * (m11 + m22) + std::hypot(0.5 * (m11 - m22), m12);
+  };
+  const double p_max = largest(p11, p12, p22), q_max = largest(q11, q12, q22);
+  const double p_min = (a * a + 8.0 * b) / 4.0 / p_max, q_min = a * a * b / 2.0 / q_max;
+  const double sigma = std::sqrt(p_min) * q_min / p_max;
+  return 2.0 * std::sqrt(p11 * std::abs(s0)) / sigma;
+}
+
+// ASOSMC's frozen gains at s (docs/model.md §7 default forms, §8): with the kernel
+// E = e^{-alpha_mu |s|^p}, mu1 = 1 / (eps + (1 - eps) E), mu2 = (1 - E) / (eps + (1 - eps) E);
+// a = alpha + beta mu1, b = gamma mu2.
+std::pair<double, double> AsosmcGainsByHand(const ControllerConfig& c, Axis axis, double s) {
+  const double e = std::exp(-c.mu_shape.alpha * std::pow(std::abs(s), c.mu_shape.p));
+  const double eps = c.epsilon[axis], den = eps + (1.0 - eps) * e;
+  return {c.alpha[axis] + c.beta[axis] / den, c.gamma[axis] * (1.0 - e) / den};
+}
+
+// The first time the reduced system from (s0 < 0, 0) can bring x1 within `tol` of 0: while
+// x1 < 0, x2 = b t and x1' = a |x1|^{1/2} + b t <= a |s0|^{1/2} + b t, so x1 rises by
+// |s0| - tol no sooner than the root of b t^2 / 2 + a |s0|^{1/2} t = |s0| - tol.
+double FirstEntryNoSooner(double a, double b, double s0, double tol) {
+  const double rise = std::abs(s0) - tol, v = a * std::sqrt(std::abs(s0));
+  return (-v + std::sqrt(v * v + 2.0 * b * rise)) / b;
 }
 
 bool Contains(const std::vector<std::string>& v, const std::string& needle) {
@@ -80,18 +115,38 @@ TEST_F(PaperScenario, CsmcIsNotApplicable) {
 
 TEST_F(PaperScenario, ZStepPointReproducesTheSpecTable) {
   // docs/model.md §8 item 7 is the z channel after the step, from rest: s0 = -c H = -3.75.
+  const PaperTrajectory ref;
+  const double s0 = -SosmcTable2().surface_slope[kZ] * ref.step_height;
   const auto& sz = Point(Sosmc().channels[kZ], FreezePoint::kStep);
-  EXPECT_DOUBLE_EQ(sz.s, -3.75);
+  EXPECT_DOUBLE_EQ(sz.s, s0);
   ASSERT_TRUE(sz.lyapunov.certified());
-  EXPECT_NEAR(*sz.lyapunov.convergence_time, 1356.0, 0.5);
+  // The closed form, computed here from the documented formulas, to rounding: the eigenvalues
+  // and square roots of the code and of BoundByHand differ by a few ulps.
+  const double sosmc_t = BoundByHand(SosmcTable2().alpha[kZ], SosmcTable2().gamma[kZ], s0);
+  EXPECT_NEAR(*sz.lyapunov.convergence_time, sosmc_t, 1e-9 * sosmc_t);
+  EXPECT_NEAR(sosmc_t, 1356.0, 0.5);  // the table's rounded value
   const auto& az = Point(Asosmc().channels[kZ], FreezePoint::kStep);
   ASSERT_TRUE(az.lyapunov.certified());
-  EXPECT_NEAR(*az.lyapunov.convergence_time, 1.7e4, 0.05e4);
-  // The reduced system converges long before either bound.
-  ASSERT_TRUE(sz.reduced.converged);
-  EXPECT_LT(sz.reduced.time, *sz.lyapunov.convergence_time);
-  ASSERT_TRUE(az.reduced.converged);
-  EXPECT_LT(az.reduced.time, *az.lyapunov.convergence_time);
+  const auto [a, b] = AsosmcGainsByHand(AsosmcTable2(), kZ, s0);
+  EXPECT_NEAR(az.gains.gains.a, a, 1e-12 * a);
+  EXPECT_NEAR(az.gains.gains.b, b, 1e-12 * b);
+  const double asosmc_t = BoundByHand(a, b, s0);
+  EXPECT_NEAR(*az.lyapunov.convergence_time, asosmc_t, 1e-9 * asosmc_t);
+  EXPECT_NEAR(asosmc_t, 1.69e4, 0.01e4);  // "about 1.7e4 s"
+
+  // The reduced system reaches the origin before T and no sooner than its dynamics allow. It is
+  // flown here for T (1 + dwell factor) + min dwell, past the bound, so that a late convergence
+  // would show (the fixture's 20 s horizon is far below T).
+  for (const FrozenPointReport* p : {&sz, &az}) {
+    const double t_bound = *p->lyapunov.convergence_time;
+    ReducedSimulationOptions o;
+    o.horizon = t_bound * (1.0 + o.dwell_factor) + o.min_dwell;
+    const FrozenGains& g = p->gains.gains;
+    const auto m = SimulateFrozenSuperTwisting(g, Vec2(s0, 0.0), {}, o, o.horizon);
+    ASSERT_TRUE(m.converged) << m.Describe();
+    EXPECT_LE(m.time, t_bound);
+    EXPECT_GE(m.time, FirstEntryNoSooner(g.a, g.b, s0, m.tolerance_x1));
+  }
 }
 
 TEST_F(PaperScenario, AsosmcNearTheSurfaceHasNoCertificateOnAnyChannel) {
@@ -123,7 +178,7 @@ TEST_F(PaperScenario, SosmcGainsAreConstantAcrossFreezePoints) {
   EXPECT_TRUE(Point(Sosmc().channels[kZ], FreezePoint::kInitial).robustness.sufficient_met);
 }
 
-TEST_F(PaperScenario, ClosedLoopZReachesTheSurfaceWithinTheBound) {
+TEST_F(PaperScenario, ClosedLoopZReachesTheBandAndTheBoundRanksTheLawsTheWrongWay) {
   for (const ControllerReport* c : {&Sosmc(), &Asosmc()}) {
     ASSERT_TRUE(c->run_status.has_value());
     EXPECT_EQ(*c->run_status, "completed");
@@ -133,11 +188,18 @@ TEST_F(PaperScenario, ClosedLoopZReachesTheSurfaceWithinTheBound) {
     EXPECT_LT(cl->start_time, 1.0 + 2.0 * sim_.step);
     EXPECT_DOUBLE_EQ(cl->window_end, 30.0);  // up to the disturbance onset
     ASSERT_TRUE(cl->first_reached_at.has_value()) << c->name;
+    // s_z jumps to about -c H at the step, far outside the band: it is entered later.
+    EXPECT_LT(cl->s_start, -100.0 * cl->tolerance) << c->name;
+    EXPECT_GT(*cl->first_reached_at, cl->start_time) << c->name;
     ASSERT_TRUE(cl->bound.certified()) << c->name;
-    EXPECT_LT(*cl->first_reached_at - cl->start_time, *cl->bound.convergence_time) << c->name;
   }
-  // ASOSMC holds |s_z| <= 0.01 for good within a few seconds of the step.
+  // docs/model.md §8 item 7: the bound ranks ASOSMC slower than SOSMC; the closed loop, the other
+  // way round.
+  const auto& sz = *Sosmc().channels[kZ].closed_loop;
   const auto& az = *Asosmc().channels[kZ].closed_loop;
+  EXPECT_GT(*az.bound.convergence_time, *sz.bound.convergence_time);
+  EXPECT_LT(*az.first_reached_at - az.start_time, *sz.first_reached_at - sz.start_time);
+  // ASOSMC holds |s_z| <= 0.01 for good within a few seconds of the step.
   ASSERT_TRUE(az.elapsed.has_value());
   EXPECT_LT(*az.elapsed, 10.0);
 }
@@ -161,7 +223,9 @@ TEST_F(PaperScenario, JsonHasNullNotInfinityWhereThereIsNoCertificate) {
   const auto& step = z["points"][3];
   EXPECT_EQ(step["point"], "z step");
   EXPECT_EQ(step["lyapunov"]["certificate"]["status"], "finite_time");
-  EXPECT_NEAR(step["lyapunov"]["certificate"]["T"].get<double>(), 1.7e4, 0.05e4);
+  const auto [a, b] = AsosmcGainsByHand(AsosmcTable2(), kZ, -3.75);
+  const double t = BoundByHand(a, b, -3.75);
+  EXPECT_NEAR(step["lyapunov"]["certificate"]["T"].get<double>(), t, 1e-9 * t);
   EXPECT_NEAR(step["lyapunov"]["P"][0][0].get<double>(), 229.414, 5e-4);
 }
 
@@ -182,6 +246,72 @@ TEST_F(PaperScenario, TextTableNamesTheMissingCertificate) {
     EXPECT_EQ(line.find("inf s"), std::string::npos) << line;
   }
   EXPECT_EQ(zero_rows, kNumAxes);
+}
+
+TEST_F(PaperScenario, TextSummaryComesFirstAndNamesTheAssumptionOfEachCertificate) {
+  std::ostringstream os;
+  cli::WriteStabilityText(report_, os);
+  const std::string text = os.str();
+  const std::size_t summary = text.find("Summary: "), details = text.find("\nDetails. ");
+  ASSERT_NE(summary, std::string::npos) << text;
+  ASSERT_NE(details, std::string::npos) << text;
+  EXPECT_LT(details, text.find("  channel x: ")) << "the summary comes before the tables";
+  const std::string head = text.substr(0, details);
+  EXPECT_LE(std::count(head.begin(), head.end(), '\n'), 30) << "more than a screen:\n" << head;
+  // SOSMC x, gains (a, b) = (K21, K22) = (0.05, 0.05) against L = 0.5 x 0.5 = 0.25 of the paper's
+  // d_x = 0.5 sin(0.5 t): a certificate without the disturbance, none with it (b < L). The two
+  // sit in their own columns of one line, each under its assumption.
+  std::istringstream lines(head);
+  std::string line, sosmc_x;
+  while (std::getline(lines, line))
+    if (line.rfind("  sosmc      x ", 0) == 0) sosmc_x = line;
+  ASSERT_FALSE(sosmc_x.empty()) << head;
+  const std::size_t nominal = sosmc_x.find("proven: s = 0 by T = ");
+  const std::size_t perturbed = sosmc_x.find("cannot hold s = 0: b = 0.05 <= L = 0.25");
+  ASSERT_NE(nominal, std::string::npos) << sosmc_x;
+  ASSERT_NE(perturbed, std::string::npos) << sosmc_x;
+  EXPECT_LT(nominal, perturbed);
+  EXPECT_NE(head.find("d = 0 "), std::string::npos);
+  EXPECT_NE(head.find("|d'| <= L "), std::string::npos);
+  // Nowhere does a certificate appear without the case it is for.
+  std::istringstream all(text);
+  while (std::getline(all, line)) {
+    if (line.find("finite-time certificate") != std::string::npos &&
+        line.find("no finite-time certificate") == std::string::npos) {
+      EXPECT_NE(line.find("(d = 0)"), std::string::npos) << line;
+    }
+  }
+}
+
+TEST_F(PaperScenario, SummaryAgreesWithTheDetails) {
+  std::ostringstream os;
+  cli::WriteStabilityJson(report_, os);
+  const auto doc = nlohmann::json::parse(os.str());
+  for (std::size_t c = 1; c < report_.controllers.size(); ++c) {
+    const ControllerReport& cr = report_.controllers[c];
+    const bool constant_gains = cr.law == ReachingLaw::kSosmc;
+    for (const ChannelReport& ch : cr.channels) {
+      const auto& sum = doc["controllers"][c]["channels"][static_cast<int>(ch.axis)]["summary"];
+      const bool has_step = ch.points.back().point == FreezePoint::kStep;
+      const FrozenPointReport& p = has_step ? ch.points.back() : ch.points.front();
+      const std::string where = cr.name + " " + std::string(kAxisNames[ch.axis]);
+      // Proven without the disturbance only by a certificate with constant gains.
+      EXPECT_EQ(sum["without_disturbance"]["proven"].get<bool>(),
+                constant_gains && p.lyapunov.certified())
+          << where;
+      // A guarantee against the disturbance needs one without it, and Moreno-Osorio.
+      const bool with_d = sum["with_disturbance"]["proven"].get<bool>();
+      if (with_d) {
+        EXPECT_TRUE(sum["without_disturbance"]["proven"].get<bool>()) << where;
+      }
+      EXPECT_EQ(with_d, constant_gains && p.lyapunov.certified() && p.robustness.sufficient_met)
+          << where;
+      if (!p.robustness.necessary_met) {
+        const std::string t = sum["with_disturbance"]["text"].get<std::string>();
+        EXPECT_EQ(t.rfind("cannot hold s = 0: ", 0), 0u) << where << ": " << t;
+      }
+    }
+  }
 }
 
 TEST(Analysis, IsDeterministic) {

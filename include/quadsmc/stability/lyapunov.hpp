@@ -113,7 +113,8 @@ struct FrozenGainAnalysis {
   CertificateFailure failure = CertificateFailure::kNone;
 
   bool certified() const { return failure == CertificateFailure::kNone; }
-  /// "finite-time certificate: T(x0) = 1355.8 s" or "no finite-time certificate: <reason>".
+  /// "finite-time certificate without disturbance (d = 0): T(x0) = 1355.8 s" or "no finite-time
+  /// certificate: <reason>". The certificate is for the reduced channel with d = 0 only.
   std::string Describe() const;
 };
 
