@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "quadsmc/common/validation.hpp"
@@ -60,14 +61,35 @@ TEST(PaperScenario, AsosmcTracksHorizontalPositionBestAfterTheDisturbance) {
 }
 
 TEST(PaperScenario, AsosmcZErrorUnderTheDisturbanceIsSmallButNotZero) {
-  // docs/model.md §7 consequence: mu2 -> 0 removes the integral action on the surface (3.7 mm RMS).
+  // docs/model.md §7 consequence: mu2 -> 0 removes the integral action on the surface, so ASOSMC
+  // leaves a z error of a few millimetres under d_z where SOSMC's integral term cancels it.
   const double z = Window(Paper().asosmc, "after_disturbance").axes[kZ].rmse;
-  EXPECT_GT(z, 1e-3);
-  EXPECT_LT(z, 1e-2);
+  const double sosmc = Window(Paper().sosmc, "after_disturbance").axes[kZ].rmse;
+  // Above: an order of magnitude more than SOSMC's, whose integral gain does not vanish.
+  EXPECT_GT(z, 10.0 * sosmc);
+  // Below: what the law would leave with no integral term at all, quasi-statically. d_z = 0.5
+  // sin(0.5 t) (docs/model.md §10) is slow against the loop (beta mu1 = 12 /s), so s follows
+  // alpha |s|^{1/2} + beta |s| = |d| (mu1 = 1 near s = 0), and e follows s / (c + j w), so
+  // RMS e = RMS s / (c^2 + w^2)^{1/2}. The integral term (b = gamma mu2 >= 0) works against d,
+  // so it can only lower this; it is 7.4 mm, twice what the law leaves.
+  const ControllerConfig k = AsosmcTable2();
+  const double alpha = k.alpha[kZ], beta = k.beta[kZ], c = k.surface_slope[kZ];
+  const double amplitude = 0.5, w = 0.5;
+  double sum = 0.0;
+  const int n = 10000;
+  for (int i = 0; i < n; ++i) {
+    const double d = amplitude * std::abs(std::sin(2.0 * kPi * i / n));
+    const double root = (-alpha + std::sqrt(alpha * alpha + 4.0 * beta * d)) / (2.0 * beta);
+    sum += std::pow(root * root, 2);
+  }
+  const double without_integral = std::sqrt(sum / n) / std::hypot(c, w);
+  EXPECT_LT(z, without_integral);
 }
 
-TEST(PaperScenario, CsmcChattersMoreThanTheSecondOrderLaws) {
-  // Total variation per second of the roll/pitch inputs before the disturbance (docs/model.md §12).
+TEST(PaperScenario, CsmcRollPitchInputsVaryMoreThanAsosmcBeforeTheOnset) {
+  // Total variation per second of u2, u3 over [0, 30 s), a window CSMC's start-up burst
+  // dominates. This is not the paper's chattering claim: the report judges that one on Fig. 6's
+  // window after the onset and rules it not reproduced (tests/plot/test_real_run.py pins it).
   const auto tv = [](const RunResult& r, int i) {
     return Window(r, "before_disturbance").inputs[i].total_variation_rate;
   };
