@@ -107,7 +107,7 @@ const BadSpec kBadSpecs[] = {
      {"sweep.bootstrap=100001"},
      "sweep.bootstrap",
      "in [0, 100000]"},
-    {"a scenario error outside [sweep]", {"vehicle.mass=-1.0"}, "vehicle.mass", "> 0"},
+    {"a scenario error outside [sweep]", {"vehicle.mass=-1.0"}, "vehicle.mass", "[1e-06, 1e+06]"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Sweep, InvalidSweepSpec, ::testing::ValuesIn(kBadSpecs),
