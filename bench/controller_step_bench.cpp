@@ -1,6 +1,7 @@
-// One controller evaluation per kind, on the same measurements and references (the instants of
-// an ASOSMC paper flight): the paper's cascade with ASOSMC, the PX4 cascade and the geometric
-// SE(3) law. Each baseline is to cost at most twice the ASOSMC step.
+// One controller evaluation per kind and baseline law, on the same measurements and references
+// (the instants of an ASOSMC paper flight): the paper's cascade with ASOSMC, the boundary-layer
+// and terminal laws, the PX4 cascade and the geometric SE(3) law. Each baseline is to cost at
+// most twice the ASOSMC step.
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -52,6 +53,16 @@ void BM_EvaluateAsosmc(benchmark::State& st) {
   EvaluateLoop(st, CascadeController(AsosmcTable2(), PaperTable1Parameters()));
 }
 BENCHMARK(BM_EvaluateAsosmc);
+
+void BM_EvaluateCsmcBoundaryLayer(benchmark::State& st) {
+  EvaluateLoop(st, CascadeController(CsmcBoundaryLayerPreset(), PaperTable1Parameters()));
+}
+BENCHMARK(BM_EvaluateCsmcBoundaryLayer);
+
+void BM_EvaluateNtsmc(benchmark::State& st) {
+  EvaluateLoop(st, CascadeController(NtsmcPreset(), PaperTable1Parameters()));
+}
+BENCHMARK(BM_EvaluateNtsmc);
 
 void BM_EvaluatePid(benchmark::State& st) {
   EvaluateLoop(st, PidCascadeController(PidConfig{}, PaperTable1Parameters()));

@@ -38,19 +38,19 @@ void PidConfig::Validate() const {
   RequireFinite(p + ".thrust_to_weight", thrust_to_weight);
   if (!(thrust_to_weight > 1.0))
     throw ValidationError(p + ".thrust_to_weight", FormatDouble(thrust_to_weight),
-                          "must be > 1 (the vehicle must lift itself)");
+                          "> 1 (the vehicle must lift itself)");
   RequireFinite(p + ".min_thrust_fraction", min_thrust_fraction);
   if (!(min_thrust_fraction >= 0.0 && min_thrust_fraction * thrust_to_weight < 1.0))
     throw ValidationError(p + ".min_thrust_fraction", FormatDouble(min_thrust_fraction),
-                          "must be in [0, 1/thrust_to_weight) (below the hover thrust)");
+                          "in [0, 1/thrust_to_weight) (below the hover thrust)");
   RequireFinite(p + ".horizontal_thrust_margin", horizontal_thrust_margin);
   if (!(horizontal_thrust_margin >= 0.0 && horizontal_thrust_margin < 1.0))
     throw ValidationError(p + ".horizontal_thrust_margin", FormatDouble(horizontal_thrust_margin),
-                          "must be in [0, 1)");
+                          "in [0, 1)");
   RequireVec3(p + ".attitude_gain", attitude_gain, true);
   RequireFinite(p + ".yaw_weight", yaw_weight);
   if (!(yaw_weight > 0.0 && yaw_weight <= 1.0))
-    throw ValidationError(p + ".yaw_weight", FormatDouble(yaw_weight), "must be in (0, 1]");
+    throw ValidationError(p + ".yaw_weight", FormatDouble(yaw_weight), "in (0, 1]");
   RequireVec3(p + ".rate_limit_deg_s", rate_limit_deg_s, true);
   RequireVec3(p + ".rate_p", rate_p, false);
   RequireVec3(p + ".rate_i", rate_i, false);

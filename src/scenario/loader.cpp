@@ -27,6 +27,7 @@ constexpr Domain Open(double lo, double hi) { return {Domain::kOpen, lo, hi}; }
 constexpr Domain Closed(double lo, double hi) { return {Domain::kClosed, lo, hi}; }
 constexpr Domain Greater(double lo) { return {Domain::kGreater, lo, 0.0}; }
 constexpr Domain LeftOpen(double lo, double hi) { return {Domain::kLeftOpen, lo, hi}; }
+constexpr Domain RightOpen(double lo, double hi) { return {Domain::kRightOpen, lo, hi}; }
 
 // Every number has a range that keeps the flight finite: values near +-1e300 (or near 0 where a
 // key divides) overflow what the model derives from them at the first step. The bounds are
@@ -37,6 +38,9 @@ constexpr Domain kSlope = LeftOpen(0.0, 1e3);        // surface slopes c [1/s]
 constexpr Domain kRate = Closed(-1e3, 1e3);          // angular frequencies, rates [rad/s]
 constexpr Domain kInertia = Closed(1e-12, 1e6);      // [kg m^2]
 constexpr Domain kCoefficient = Closed(1e-15, 1e3);  // rotor thrust and torque coefficients
+constexpr Domain kLength = Closed(-1e6, 1e6);        // positions and amplitudes [m]
+constexpr Domain kPositiveLength = LeftOpen(0.0, 1e6);
+constexpr Domain kSpeed = Closed(-1e4, 1e4);  // velocities [m/s]
 
 bool IsSafeName(std::string_view s) {
   if (s.empty() || s.size() > 64 || s == "." || s == "..") return false;
@@ -116,28 +120,30 @@ ReferenceSpec ReadReference(Reader r) {
   if (kind == "paper") {
     using P = PaperTrajectory;
     PaperTrajectory p;
-    r.Fields(p, Field{"amplitude", &P::amplitude},
+    r.Fields(p, Field{"amplitude", &P::amplitude, kLength},
              Field{"angular_frequency", &P::angular_frequency, kRate},
-             Field{"step_height", &P::step_height}, Field{"step_time", &P::step_time, kNonNegative},
-             Field{"yaw", &P::yaw});
+             Field{"step_height", &P::step_height, kLength},
+             Field{"step_time", &P::step_time, kNonNegative}, Field{"yaw", &P::yaw});
     spec = p;
   } else if (kind == "hover") {
     using H = HoverReference;
     HoverReference h;
-    r.Fields(h, Field{"position", &H::position}, Field{"yaw", &H::yaw});
+    r.Fields(h, Field{"position", &H::position, kLength}, Field{"yaw", &H::yaw});
     spec = h;
   } else if (kind == "helix") {
     using H = HelixReference;
     HelixReference h;
-    r.Fields(h, Field{"center", &H::center}, Field{"radius", &H::radius, kPositive},
+    r.Fields(h, Field{"center", &H::center, kLength}, Field{"radius", &H::radius, kPositiveLength},
              Field{"angular_frequency", &H::angular_frequency, kRate},
-             Field{"climb_rate", &H::climb_rate}, Field{"phase", &H::phase}, Field{"yaw", &H::yaw});
+             Field{"climb_rate", &H::climb_rate, kSpeed}, Field{"phase", &H::phase},
+             Field{"yaw", &H::yaw});
     spec = h;
   } else {
     using F = FigureEightReference;
     FigureEightReference f;
-    r.Fields(f, Field{"center", &F::center}, Field{"amplitude_x", &F::amplitude_x, kPositive},
-             Field{"amplitude_y", &F::amplitude_y, kPositive},
+    r.Fields(f, Field{"center", &F::center, kLength},
+             Field{"amplitude_x", &F::amplitude_x, kPositiveLength},
+             Field{"amplitude_y", &F::amplitude_y, kPositiveLength},
              Field{"angular_frequency", &F::angular_frequency, kRate}, Field{"yaw", &F::yaw});
     spec = f;
   }
@@ -188,8 +194,11 @@ void ReadControllerFields(Reader& c, ControllerConfig& k, const SimulationConfig
            Field{"mu2_form", &K::mu2_form},
            Field{"boundary_layer", &K::boundary_layer, LeftOpen(0.0, 1e3)},
            Field{"terminal_beta", &K::terminal_beta, LeftOpen(0.0, 1e3)});
-  k.terminal_q = static_cast<int>(c.Integer("terminal_q", k.terminal_q, 1, 999));
-  k.terminal_p = static_cast<int>(c.Integer("terminal_p", k.terminal_p, 1, 1999));
+  // docs/baselines.md §4: odd q >= 3 and odd p in (q, 2q), so the range of p follows q's.
+  k.terminal_q = static_cast<int>(c.Integer("terminal_q", k.terminal_q, 3, 999, " (odd)"));
+  k.terminal_p = static_cast<int>(
+      c.Integer("terminal_p", k.terminal_p, k.terminal_q + 2, 2 * k.terminal_q - 1,
+                " (odd, between terminal_q = " + std::to_string(k.terminal_q) + " and twice it)"));
   {
     Reader s = c.Sub("mu_shape");
     using M = decltype(k.mu_shape);
@@ -200,6 +209,18 @@ void ReadControllerFields(Reader& c, ControllerConfig& k, const SimulationConfig
            Field{"desired_derivative", &K::desired_derivative},
            Field{"filter_natural_frequency", &K::filter_natural_frequency, kPositive},
            Field{"thrust_angles", &K::thrust_angles}, Field{"yaw_drag", &K::yaw_drag});
+  // The command filter is advanced by forward Euler over the time between evaluations (Ts
+  // sampled, at most h continuous): stable only for w_n dt < 2.
+  const double dt = sim.timing == ControllerTiming::kSampled ? sim.control_period : sim.step;
+  if (k.desired_derivative == DesiredAngleDerivative::kCommandFilter &&
+      !(k.filter_natural_frequency * dt < 2.0))
+    c.Fail(c.table().get("filter_natural_frequency") != nullptr
+               ? c.table().get("filter_natural_frequency")
+               : &c.table(),
+           c.Key("filter_natural_frequency"), FormatDouble(k.filter_natural_frequency),
+           "in the open interval (0, " + FormatDouble(2.0 / dt) +
+               ") (2 / the time between evaluations, " + FormatDouble(dt) +
+               " s: the command filter's forward-Euler step is stable below it)");
   {
     Reader g = c.Sub("guards");
     using G = decltype(k.guards);
@@ -212,35 +233,40 @@ void ReadControllerFields(Reader& c, ControllerConfig& k, const SimulationConfig
            Field{"max_desired_tilt", &K::max_desired_tilt, LeftOpen(0.0, 0.5 * kPi)});
 }
 
+// PX4's gains are O(1) to O(10) and its limits O(1) to O(100) in SI units; the ranges leave
+// orders of magnitude on either side and keep every flight finite (tests/cli).
 void ReadControllerFields(Reader& c, PidConfig& k, const SimulationConfig&) {
   using K = PidConfig;
-  c.Fields(k, Field{"position_gain", &K::position_gain, kPositive},
-           Field{"velocity_p", &K::velocity_p, kPositive},
-           Field{"velocity_i", &K::velocity_i, kNonNegative},
-           Field{"velocity_d", &K::velocity_d, kNonNegative},
-           Field{"velocity_integral_limit", &K::velocity_integral_limit, kPositive},
-           Field{"max_horizontal_speed", &K::max_horizontal_speed, kPositive},
-           Field{"max_climb_rate", &K::max_climb_rate, kPositive},
-           Field{"max_descent_rate", &K::max_descent_rate, kPositive},
+  constexpr Domain kPositiveGain = LeftOpen(0.0, 1e4);
+  constexpr Domain kLimit = LeftOpen(0.0, 1e4);
+  c.Fields(k, Field{"position_gain", &K::position_gain, kPositiveGain},
+           Field{"velocity_p", &K::velocity_p, kPositiveGain},
+           Field{"velocity_i", &K::velocity_i, kGain}, Field{"velocity_d", &K::velocity_d, kGain},
+           Field{"velocity_integral_limit", &K::velocity_integral_limit, kLimit},
+           Field{"max_horizontal_speed", &K::max_horizontal_speed, kLimit},
+           Field{"max_climb_rate", &K::max_climb_rate, kLimit},
+           Field{"max_descent_rate", &K::max_descent_rate, kLimit},
            Field{"tilt_limit_deg", &K::tilt_limit_deg, Open(0.0, 90.0)},
-           Field{"thrust_to_weight", &K::thrust_to_weight, Greater(1.0)},
-           Field{"min_thrust_fraction", &K::min_thrust_fraction, Closed(0.0, 1.0)},
-           Field{"horizontal_thrust_margin", &K::horizontal_thrust_margin, Closed(0.0, 1.0)},
-           Field{"attitude_gain", &K::attitude_gain, kPositive},
+           Field{"thrust_to_weight", &K::thrust_to_weight, Open(1.0, 1e3)},
+           Field{"min_thrust_fraction", &K::min_thrust_fraction, RightOpen(0.0, 1.0)},
+           Field{"horizontal_thrust_margin", &K::horizontal_thrust_margin, RightOpen(0.0, 1.0)},
+           Field{"attitude_gain", &K::attitude_gain, kPositiveGain},
            Field{"yaw_weight", &K::yaw_weight, LeftOpen(0.0, 1.0)},
-           Field{"rate_limit_deg_s", &K::rate_limit_deg_s, kPositive},
-           Field{"rate_p", &K::rate_p, kNonNegative}, Field{"rate_i", &K::rate_i, kNonNegative},
-           Field{"rate_d", &K::rate_d, kNonNegative},
-           Field{"rate_integral_limit", &K::rate_integral_limit, kPositive},
-           Field{"torque_authority", &K::torque_authority, kPositive});
+           Field{"rate_limit_deg_s", &K::rate_limit_deg_s, LeftOpen(0.0, 1e5)},
+           Field{"rate_p", &K::rate_p, kGain}, Field{"rate_i", &K::rate_i, kGain},
+           Field{"rate_d", &K::rate_d, kGain},
+           Field{"rate_integral_limit", &K::rate_integral_limit, kLimit},
+           Field{"torque_authority", &K::torque_authority, LeftOpen(0.0, 1e6)});
 }
 
+// RotorPy's gains are O(10) to O(1000), per unit mass and inertia.
 void ReadControllerFields(Reader& c, Se3Config& k, const SimulationConfig&) {
   using K = Se3Config;
-  c.Fields(k, Field{"position_gain", &K::position_gain, kPositive},
-           Field{"velocity_gain", &K::velocity_gain, kPositive},
-           Field{"attitude_gain", &K::attitude_gain, kPositive},
-           Field{"rate_gain", &K::rate_gain, kPositive});
+  constexpr Domain kSe3Gain = LeftOpen(0.0, 1e6);
+  c.Fields(k, Field{"position_gain", &K::position_gain, kSe3Gain},
+           Field{"velocity_gain", &K::velocity_gain, kSe3Gain},
+           Field{"attitude_gain", &K::attitude_gain, kSe3Gain},
+           Field{"rate_gain", &K::rate_gain, kSe3Gain});
 }
 
 // The preset a [[controllers]] table starts from: `preset`, or the kind's default (the SMC
@@ -426,8 +452,8 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
   {
     Reader r = root.Sub("initial");
     using I = decltype(sim.initial);
-    r.Fields(sim.initial, Field{"position", &I::position}, Field{"velocity", &I::velocity},
-             Field{"euler", &I::euler, Closed(-kPi, kPi)},
+    r.Fields(sim.initial, Field{"position", &I::position, kLength},
+             Field{"velocity", &I::velocity, kSpeed}, Field{"euler", &I::euler, Closed(-kPi, kPi)},
              Field{"euler_rates", &I::euler_rates, kRate});
     r.Finish();
   }

@@ -1,6 +1,7 @@
 // End-to-end tests of the built `quadsmc` binary on the shipped scenarios.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -436,6 +437,36 @@ TEST(Cli, HelpVersionListAndEquations) {
   EXPECT_EQ(usage.exit_code, 2);
   const CommandResult unknown = RunCli({"fly"}, d);
   EXPECT_EQ(unknown.exit_code, 2);
+}
+
+// docs/baselines.md: the seven controllers of scenarios/baselines.toml fly the paper's flight;
+// every one whose preset is stated to suit the paper's vehicle completes it (CSMC with its
+// Table 2 gains is the paper's own and is stated not to, docs/model.md §12). Each logs its own
+// signals under its own column names.
+TEST(Cli, BaselinesScenarioCompletesForEveryPresetStatedToSuitThePaperVehicle) {
+  const fs::path d = FreshDir("baselines");
+  const CommandResult r =
+      RunCli({"run", Source("scenarios/baselines.toml").string(), "--out", "o", "--no-plot"}, d);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+  const json m = json::parse(ReadText(d / "o" / "metrics.json"));
+  std::map<std::string, std::string> status, law;
+  for (const json& run : m["runs"]) {
+    status[run["controller"]] = run["status"];
+    law[run["controller"]] = run["law"];
+  }
+  ASSERT_EQ(status.size(), 7u);
+  for (const char* c : {"sosmc", "asosmc", "csmc-bl", "ntsmc", "pid", "se3"})
+    EXPECT_EQ(status[c], "completed") << c;
+  EXPECT_EQ(law["pid"], "pid");
+  EXPECT_EQ(law["csmc-bl"], "csmc-bl");
+  const auto header = [&](const std::string& c) {
+    const std::string text = ReadText(d / "o" / (c + ".csv"));
+    return text.substr(0, text.find('\n'));
+  };
+  EXPECT_NE(header("pid").find(",vint_x,"), std::string::npos) << header("pid");
+  EXPECT_NE(header("se3").find(",eR_x,"), std::string::npos) << header("se3");
+  EXPECT_EQ(header("se3").find(",s1,"), std::string::npos) << header("se3");
+  EXPECT_NE(header("ntsmc").find(",s1,"), std::string::npos) << header("ntsmc");
 }
 
 }  // namespace

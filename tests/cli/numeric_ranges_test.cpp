@@ -48,36 +48,38 @@ void NumericKeys(const toml::node& n, const std::string& path, std::vector<std::
 
 // What is not finite in the first second of every controller's flight, or "".
 std::string NonFiniteFlight(const sc::Scenario& s) {
-  for (const ControllerConfig& c : s.controllers) {
+  for (const AnyControllerConfig& c : s.controllers) {
     const RunResult r = Simulate(s.simulation, c);
-    if (r.reason == DivergenceReason::kNonFiniteState) return c.name + ": " + r.Describe();
+    const std::string& name = ControllerName(c);
+    if (r.reason == DivergenceReason::kNonFiniteState) return name + ": " + r.Describe();
     for (const LogRow& row : r.log) {
       // A LogRow is doubles only (a static_assert of log.hpp).
       const auto* v = reinterpret_cast<const double*>(&row);
       for (std::size_t i = 0; i < sizeof(LogRow) / sizeof(double); ++i)
         if (!std::isfinite(v[i]))
-          return c.name + ": a non-finite log value at t = " + FormatDouble(row.t);
+          return name + ": a non-finite log value at t = " + FormatDouble(row.t);
     }
   }
   return "";
 }
 
-// The effective scenario of scenarios/paper.toml (what `quadsmc check` prints) for one second,
-// with the disturbance from t = 0 and the z step at 0.5 s, so that their keys act within it.
-toml::table Base() {
-  const sc::Scenario paper = sc::LoadScenario(Source("scenarios/paper.toml"));
+// The effective scenario of a scenario file (what `quadsmc check` prints) for one second, with
+// the disturbance from t = 0 and the z step at 0.5 s, so that their keys act within it.
+toml::table Base(const char* file) {
+  const sc::Scenario paper = sc::LoadScenario(Source(file));
   toml::table t = sc::ParseScenarioText(sc::ScenarioToToml(paper), "effective.toml");
   for (const char* o : {"simulation.duration=1", "disturbance.onset=0", "reference.step_time=0.5"})
     sc::ApplyOverrideAssignment(t, o);
   return t;
 }
 
-TEST(NumericRanges, EveryNumericKeyAtAnExtremeIsRejectedOrFliesFinite) {
-  const toml::table base = Base();
+// Each numeric key of `file`'s effective scenario in turn at +-1e300, +-1e-300 and 0.
+void CheckEveryNumericKey(const char* file, std::size_t controllers) {
+  const toml::table base = Base(file);
   {
     const sc::Scenario s = sc::ScenarioFromTable(base, "base");
     ASSERT_EQ(NonFiniteFlight(s), "") << "the base itself";
-    ASSERT_EQ(s.controllers.size(), 3u);
+    ASSERT_EQ(s.controllers.size(), controllers);
   }
   std::vector<std::string> keys;
   NumericKeys(base, "", keys);
@@ -125,9 +127,22 @@ TEST(NumericRanges, EveryNumericKeyAtAnExtremeIsRejectedOrFliesFinite) {
       EXPECT_EQ(NonFiniteFlight(sc::ScenarioFromTable(t, "effective.toml")), "")
           << "--set " << assignment << " (an end of its range)";
     } catch (const sc::ScenarioError& e) {
-      ADD_FAILURE() << "--set " << assignment << " is an end of its range, but: " << e.what();
+      // The end of one key's range may break a rule of another key that depends on it
+      // (terminal_p's range follows terminal_q); that rule names the other key.
+      const std::string key = assignment.substr(0, assignment.find('='));
+      if (e.key_path() == key)
+        ADD_FAILURE() << "--set " << assignment << " is an end of its range, but: " << e.what();
     }
   }
+}
+
+TEST(NumericRanges, EveryNumericKeyAtAnExtremeIsRejectedOrFliesFinite) {
+  CheckEveryNumericKey("scenarios/paper.toml", 3);
+}
+
+// The baselines' own keys (docs/baselines.md): the boundary layer, NTSMC, PID and SE(3).
+TEST(NumericRanges, EveryBaselineKeyAtAnExtremeIsRejectedOrFliesFinite) {
+  CheckEveryNumericKey("scenarios/baselines.toml", 7);
 }
 
 }  // namespace

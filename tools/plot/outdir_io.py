@@ -28,18 +28,16 @@ def _expand(prefix: str, count: int, sep: str = "") -> list:
     return [f"{prefix}{sep}{i}" for i in range(1, count + 1)]
 
 
-# CSV columns in the order the CLI writes them (docs/outputs.md).
+# The columns every controller's CSV has (docs/outputs.md); each controller kind adds its own
+# between the inputs and the disturbance (the sliding-mode kind: SMC_COLUMNS).
 CSV_COLUMNS = (
     ["t", "x", "y", "z", "phi", "theta", "psi", "vx", "vy", "vz", "p", "q", "r"]
     + ["x_ref", "y_ref", "z_ref", "vx_ref", "vy_ref", "vz_ref", "phi_des", "theta_des", "psi_des"]
     + ["e_x", "e_y", "e_z", "e_phi", "e_theta", "e_psi"]
     + ["u1", "u2", "u3", "u4", "w1", "w2", "w3", "w4"]
-    + _expand("s", 6)
-    + _expand("int", 6)
-    + _expand("mu1", 6, "_")
-    + _expand("mu2", 6, "_")
     + ["d_x", "d_y", "d_z", "d_phi", "d_theta", "d_psi"]
 )
+SMC_COLUMNS = _expand("s", 6) + _expand("int", 6) + _expand("mu1", 6, "_") + _expand("mu2", 6, "_")
 
 
 def read_json(path: str, required: bool, producer: str = "quadsmc run") -> dict | None:
@@ -115,7 +113,7 @@ def csv_path(outdir: str, controller: str) -> str:
 def load_series(path: str):
     """One controller's CSV as {column name: 1-D float array}; numpy is imported here only.
 
-    Every column of CSV_COLUMNS must be present (extra columns are kept). A CSV with a header
+    Every column of CSV_COLUMNS must be present (a controller's own columns are kept). A CSV with a header
     and no rows (a run that diverged at once) gives empty arrays. Non-finite values are kept
     as they are; plotting masks them.
     """

@@ -11,6 +11,7 @@ from __future__ import annotations
 import base64
 import html
 import json
+import math
 import os
 import re
 from dataclasses import dataclass
@@ -400,6 +401,56 @@ def chattering_blocks(chattering) -> list:
             Table(header, tuple(rows), "l" + "r" * 8)]
 
 
+POSITION_AXES = ("x", "y", "z")
+ATTITUDE_AXES = ("roll", "pitch", "yaw")
+
+
+def _rmse_norm(w: dict, axes) -> float | None:
+    """sqrt of the sum of squared per-axis RMSEs: the RMS of the error vector."""
+    values = [outdir_io.number_or_none(((w.get("axes") or {}).get(a) or {}).get("rmse"))
+              for a in axes]
+    if any(v is None for v in values):
+        return None
+    return math.sqrt(sum(v * v for v in values))
+
+
+def ranking_rows(metrics: dict) -> tuple:
+    """(rank, controller, law, position RMS, attitude RMS, status) rows: completed runs first,
+    ordered by the position error after the disturbance onset (the whole run without one),
+    then by the attitude error; diverged runs last, the later divergence first."""
+    runs = metrics["runs"]
+    wname = "after_disturbance" if any(outdir_io.window(r, "after_disturbance")
+                                       for r in runs) else "whole"
+    scored, failed = [], []
+    for run in runs:
+        w = outdir_io.window(run, wname)
+        done = w is not None and claims_mod.window_complete(run, w)
+        pos = _rmse_norm(w, POSITION_AXES) if done else None
+        att = _rmse_norm(w, ATTITUDE_AXES) if done else None
+        if pos is not None and att is not None:
+            scored.append((pos, att, run))
+        else:
+            div = run.get("divergence") if isinstance(run.get("divergence"), dict) else {}
+            failed.append((-(outdir_io.number_or_none(div.get("time")) or 0.0), run))
+    scored.sort(key=lambda e: (e[0], e[1]))
+    failed.sort(key=lambda e: e[0])
+    rows = [(str(i + 1), r["controller"], str(r.get("law", "?")), fmt(p), fmt(a), "completed")
+            for i, (p, a, r) in enumerate(scored)]
+    rows += [("–", r["controller"], str(r.get("law", "?")), "–", "–", _run_status(r))
+             for _, r in failed]
+    return wname, tuple(rows)
+
+
+def ranking_blocks(metrics: dict) -> list:
+    wname, rows = ranking_rows(metrics)
+    return [Heading(2, "Ranking"),
+            Para(f"Window {wname}: the RMS of the position error vector (x, y, z) ranks the "
+                 "controllers that completed it, the attitude error vector breaks ties; "
+                 "controllers that diverged come last."),
+            Table(("rank", "controller", "law", "position RMS [m]", "attitude RMS [rad]",
+                   "status"), rows, "lllrrl")]
+
+
 def build_blocks(metrics: dict, manifest: dict, figure_specs, figures_dir: str,
                  report_dir: str, notes=(), chattering=None) -> list:
     name = metrics.get("scenario") or manifest.get("scenario_name") or "?"
@@ -413,6 +464,7 @@ def build_blocks(metrics: dict, manifest: dict, figure_specs, figures_dir: str,
     blocks += scenario_blocks(metrics, manifest)
     blocks += options_blocks(manifest)
     blocks += claims_blocks(claims_mod.evaluate_claims(metrics, chattering))
+    blocks += ranking_blocks(metrics)
     blocks += metrics_blocks(metrics)
     blocks += chattering_blocks(chattering)
     blocks += figure_blocks(figure_specs, figures_dir, report_dir)

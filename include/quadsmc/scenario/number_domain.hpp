@@ -19,7 +19,8 @@ struct NumberDomain {
     kOpen,         ///< (lo, hi)
     kClosed,       ///< [lo, hi]
     kGreater,      ///< > lo
-    kLeftOpen      ///< (lo, hi]
+    kLeftOpen,     ///< (lo, hi]
+    kRightOpen     ///< [lo, hi)
   } kind = kFinite;
   double lo = 0.0, hi = 0.0;
 
@@ -40,6 +41,8 @@ struct NumberDomain {
         return v > lo;
       case kLeftOpen:
         return v > lo && v <= hi;
+      case kRightOpen:
+        return v >= lo && v < hi;
     }
     return false;
   }
@@ -61,6 +64,8 @@ struct NumberDomain {
         return "finite and > " + FormatDouble(lo);
       case kLeftOpen:
         return "in (" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]";
+      case kRightOpen:
+        return "in [" + FormatDouble(lo) + ", " + FormatDouble(hi) + ")";
     }
     return "";
   }
