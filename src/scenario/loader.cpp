@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "controller_fields.hpp"
 #include "internal.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/metrics/metrics.hpp"
@@ -233,40 +234,10 @@ void ReadControllerFields(Reader& c, ControllerConfig& k, const SimulationConfig
            Field{"max_desired_tilt", &K::max_desired_tilt, LeftOpen(0.0, 0.5 * kPi)});
 }
 
-// PX4's gains are O(1) to O(10) and its limits O(1) to O(100) in SI units; the ranges leave
-// orders of magnitude on either side and keep every flight finite (tests/cli).
-void ReadControllerFields(Reader& c, PidConfig& k, const SimulationConfig&) {
-  using K = PidConfig;
-  constexpr Domain kPositiveGain = LeftOpen(0.0, 1e4);
-  constexpr Domain kLimit = LeftOpen(0.0, 1e4);
-  c.Fields(k, Field{"position_gain", &K::position_gain, kPositiveGain},
-           Field{"velocity_p", &K::velocity_p, kPositiveGain},
-           Field{"velocity_i", &K::velocity_i, kGain}, Field{"velocity_d", &K::velocity_d, kGain},
-           Field{"velocity_integral_limit", &K::velocity_integral_limit, kLimit},
-           Field{"max_horizontal_speed", &K::max_horizontal_speed, kLimit},
-           Field{"max_climb_rate", &K::max_climb_rate, kLimit},
-           Field{"max_descent_rate", &K::max_descent_rate, kLimit},
-           Field{"tilt_limit_deg", &K::tilt_limit_deg, Open(0.0, 90.0)},
-           Field{"thrust_to_weight", &K::thrust_to_weight, Open(1.0, 1e3)},
-           Field{"min_thrust_fraction", &K::min_thrust_fraction, RightOpen(0.0, 1.0)},
-           Field{"horizontal_thrust_margin", &K::horizontal_thrust_margin, RightOpen(0.0, 1.0)},
-           Field{"attitude_gain", &K::attitude_gain, kPositiveGain},
-           Field{"yaw_weight", &K::yaw_weight, LeftOpen(0.0, 1.0)},
-           Field{"rate_limit_deg_s", &K::rate_limit_deg_s, LeftOpen(0.0, 1e5)},
-           Field{"rate_p", &K::rate_p, kGain}, Field{"rate_i", &K::rate_i, kGain},
-           Field{"rate_d", &K::rate_d, kGain},
-           Field{"rate_integral_limit", &K::rate_integral_limit, kLimit},
-           Field{"torque_authority", &K::torque_authority, LeftOpen(0.0, 1e6)});
-}
-
-// RotorPy's gains are O(10) to O(1000), per unit mass and inertia.
-void ReadControllerFields(Reader& c, Se3Config& k, const SimulationConfig&) {
-  using K = Se3Config;
-  constexpr Domain kSe3Gain = LeftOpen(0.0, 1e6);
-  c.Fields(k, Field{"position_gain", &K::position_gain, kSe3Gain},
-           Field{"velocity_gain", &K::velocity_gain, kSe3Gain},
-           Field{"attitude_gain", &K::attitude_gain, kSe3Gain},
-           Field{"rate_gain", &K::rate_gain, kSe3Gain});
+// The kinds whose keys are one field list (controller_fields.hpp).
+template <detail::FlatControllerConfig K>
+void ReadControllerFields(Reader& c, K& k, const SimulationConfig&) {
+  std::apply([&](const auto&... field) { c.Fields(k, field...); }, detail::FieldsOf(&k));
 }
 
 // The preset a [[controllers]] table starts from: `preset`, or the kind's default (the SMC

@@ -1,6 +1,7 @@
 // Scenario -> effective TOML text (every default filled in) and the docs/model.md §13 option list.
 #include <sstream>
 
+#include "controller_fields.hpp"
 #include "internal.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/scenario/names.hpp"
@@ -160,34 +161,14 @@ void WriteControllerFields(Writer& w, const ControllerConfig& c) {
   w.Key("max_desired_tilt", c.max_desired_tilt);
 }
 
-void WriteControllerFields(Writer& w, const PidConfig& c) {
-  w.Key("position_gain", Vec(c.position_gain));
-  w.Key("velocity_p", Vec(c.velocity_p));
-  w.Key("velocity_i", Vec(c.velocity_i));
-  w.Key("velocity_d", Vec(c.velocity_d));
-  w.Key("velocity_integral_limit", c.velocity_integral_limit);
-  w.Key("max_horizontal_speed", c.max_horizontal_speed);
-  w.Key("max_climb_rate", c.max_climb_rate);
-  w.Key("max_descent_rate", c.max_descent_rate);
-  w.Key("tilt_limit_deg", c.tilt_limit_deg);
-  w.Key("thrust_to_weight", c.thrust_to_weight);
-  w.Key("min_thrust_fraction", c.min_thrust_fraction);
-  w.Key("horizontal_thrust_margin", c.horizontal_thrust_margin);
-  w.Key("attitude_gain", Vec(c.attitude_gain));
-  w.Key("yaw_weight", c.yaw_weight);
-  w.Key("rate_limit_deg_s", Vec(c.rate_limit_deg_s));
-  w.Key("rate_p", Vec(c.rate_p));
-  w.Key("rate_i", Vec(c.rate_i));
-  w.Key("rate_d", Vec(c.rate_d));
-  w.Key("rate_integral_limit", Vec(c.rate_integral_limit));
-  w.Key("torque_authority", Vec(c.torque_authority));
-}
+std::string Value(double v) { return Float(v); }
+std::string Value(const Vec3& v) { return Vec(v); }
 
-void WriteControllerFields(Writer& w, const Se3Config& c) {
-  w.Key("position_gain", Vec(c.position_gain));
-  w.Key("velocity_gain", Vec(c.velocity_gain));
-  w.Key("attitude_gain", c.attitude_gain);
-  w.Key("rate_gain", c.rate_gain);
+// The kinds whose keys are one field list (controller_fields.hpp), in its order.
+template <detail::FlatControllerConfig K>
+void WriteControllerFields(Writer& w, const K& c) {
+  std::apply([&](const auto&... field) { (w.Key(field.key, Value(c.*field.member)), ...); },
+             detail::FieldsOf(&c));
 }
 
 void WriteController(Writer& w, const AnyControllerConfig& config, const std::string& preset) {

@@ -51,9 +51,14 @@ inline T SlidingChannel(double slope, bool literal_error, const T& e, const T& e
 template <class T, class Reach>
 inline T TerminalSlidingChannel(double beta, double ratio, const T& e, const T& edot,
                                 const T& feedforward, Reach&& reach, T& s, ReachingTermT<T>& term) {
-  s = e + SignedPower(edot, ratio) / beta;
+  // One power per channel: |e'|^{2 - p/q} = e'^2 / |e'|^{p/q} (0 where |e'|^{p/q} underflows,
+  // the limit, as 2 - p/q > 0).
+  const T a = math::Abs(edot), sg = Sgn(edot);
+  const T a_ratio = math::Pow(a, ratio);
+  const T a_rest = a_ratio > 0.0 ? a * a / a_ratio : T(0.0);
+  s = e + a_ratio * sg / beta;
   term = reach(s);
-  return -(beta / ratio) * SignedPower(edot, 2.0 - ratio) + feedforward + term.r;
+  return -(beta / ratio) * a_rest * sg + feedforward + term.r;
 }
 
 /// Position sliding surfaces -> u_x, u_y, u_z -> desired roll and pitch (Eq. 4) and thrust u1 ->

@@ -96,12 +96,6 @@ inline ReachingTermT<T> BoundaryLayerReaching(const T& s, double k, double phi) 
   return {-k * math::Clamp(s / phi, -1.0, 1.0), T(0.0), T(1.0), T(1.0)};
 }
 
-/// sig(x)^a = |x|^a sgn(x): the odd power of a sign-carrying quantity.
-template <class T>
-inline T SignedPower(const T& x, double a) {
-  return math::Pow(math::Abs(x), a) * Sgn(x);
-}
-
 /// SOSMC, standard super-twisting: R = -alpha |s|^{1/2} sgn(s) + z, z' = -gamma sgn(s) (§7).
 template <class T>
 inline ReachingTermT<T> SuperTwistingReaching(const T& s, const T& z, double alpha, double gamma) {
