@@ -73,8 +73,10 @@ toml::table Base(const char* file) {
   return t;
 }
 
-// Each numeric key of `file`'s effective scenario in turn at +-1e300, +-1e-300 and 0.
-void CheckEveryNumericKey(const char* file, std::size_t controllers) {
+// Each numeric key of `file`'s effective scenario whose path starts with `prefix`, in turn at
+// +-1e300, +-1e-300 and 0.
+void CheckEveryNumericKey(const char* file, std::size_t controllers, const std::string& prefix,
+                          std::size_t min_keys) {
   const toml::table base = Base(file);
   {
     const sc::Scenario s = sc::ScenarioFromTable(base, "base");
@@ -87,7 +89,8 @@ void CheckEveryNumericKey(const char* file, std::size_t controllers) {
   // its own case (the controllers do not cancel it).
   for (std::size_t i = 0, n = keys.size(); i < n; ++i)
     if (keys[i].rfind("vehicle.", 0) == 0) keys.push_back("plant." + keys[i].substr(8));
-  ASSERT_GT(keys.size(), 180u) << "the walk found too few keys";
+  std::erase_if(keys, [&](const std::string& k) { return k.rfind(prefix, 0) != 0; });
+  ASSERT_GT(keys.size(), min_keys) << "the walk found too few keys";
 
   int rejected = 0, flown = 0;
   std::set<std::string> edges;  // "key=end" for the closed ends of the ranges the messages state
@@ -137,12 +140,13 @@ void CheckEveryNumericKey(const char* file, std::size_t controllers) {
 }
 
 TEST(NumericRanges, EveryNumericKeyAtAnExtremeIsRejectedOrFliesFinite) {
-  CheckEveryNumericKey("scenarios/paper.toml", 3);
+  CheckEveryNumericKey("scenarios/paper.toml", 3, "", 180);
 }
 
-// The baselines' own keys (docs/baselines.md): the boundary layer, NTSMC, PID and SE(3).
+// The baselines' own keys (docs/baselines.md): the boundary layer, NTSMC, PID and SE(3), and
+// the paper laws' keys flown beside them (the rest is the paper scenario's, tested above).
 TEST(NumericRanges, EveryBaselineKeyAtAnExtremeIsRejectedOrFliesFinite) {
-  CheckEveryNumericKey("scenarios/baselines.toml", 7);
+  CheckEveryNumericKey("scenarios/baselines.toml", 7, "controllers.", 150);
 }
 
 }  // namespace
