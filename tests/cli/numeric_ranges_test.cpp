@@ -47,10 +47,13 @@ void NumericKeys(const toml::node& n, const std::string& path, std::vector<std::
 }
 
 // What is not finite in the first second of every controller's flight, or "".
-std::string NonFiniteFlight(const sc::Scenario& s) {
+// A key under controllers.<name>. acts on that controller alone: only it is flown.
+std::string NonFiniteFlight(const sc::Scenario& s, const std::string& key = "") {
   for (const AnyControllerConfig& c : s.controllers) {
-    const RunResult r = Simulate(s.simulation, c);
     const std::string& name = ControllerName(c);
+    const std::string own = "controllers." + name + ".";
+    if (key.rfind("controllers.", 0) == 0 && key.rfind(own, 0) != 0) continue;
+    const RunResult r = Simulate(s.simulation, c);
     if (r.reason == DivergenceReason::kNonFiniteState) return name + ": " + r.Describe();
     for (const LogRow& row : r.log) {
       // A LogRow is doubles only (a static_assert of log.hpp).
@@ -114,7 +117,7 @@ void CheckEveryNumericKey(const char* file, std::size_t controllers, const std::
         continue;
       }
       ++flown;
-      EXPECT_EQ(NonFiniteFlight(s), "") << "--set " << assignment << " is accepted";
+      EXPECT_EQ(NonFiniteFlight(s, key), "") << "--set " << assignment << " is accepted";
     }
   }
   // Both outcomes occur: the property tests the ranges, not only the loader's rejections.
@@ -127,7 +130,9 @@ void CheckEveryNumericKey(const char* file, std::size_t controllers, const std::
     toml::table t = base;
     sc::ApplyOverrideAssignment(t, assignment);
     try {
-      EXPECT_EQ(NonFiniteFlight(sc::ScenarioFromTable(t, "effective.toml")), "")
+      EXPECT_EQ(NonFiniteFlight(sc::ScenarioFromTable(t, "effective.toml"),
+                                assignment.substr(0, assignment.find('='))),
+                "")
           << "--set " << assignment << " (an end of its range)";
     } catch (const sc::ScenarioError& e) {
       // The end of one key's range may break a rule of another key that depends on it
