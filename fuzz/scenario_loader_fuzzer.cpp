@@ -27,7 +27,7 @@ void FirstStepIsFinite(const quadsmc::scenario::Scenario& s) {
   c.duration = c.timing == quadsmc::ControllerTiming::kSampled ? c.control_period : c.step;
   c.keep_log = false;
   c.metrics.windows.clear();
-  for (const quadsmc::ControllerConfig& k : s.controllers) {
+  for (const quadsmc::AnyControllerConfig& k : s.controllers) {
     quadsmc::Simulation sim(c, k);
     sim.Prepare();
     sim.Step();

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test job: install what is missing, build the Debug+ASan/UBSan and Release presets, and run
-# the whole test suite under both.
+# the whole test suite under both (the Python plot tests, which drive the CLI, under Release only:
+# CMakePresets.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

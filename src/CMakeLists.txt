@@ -1,7 +1,7 @@
-# The core library: model, control, integration, trajectory, disturbance, simulation, metrics,
-# stability. It never reads files (PX4 habit): scenario files are read by src/scenario.
-set(QUADSMC_CORE_CONCERNS common model control integration trajectory disturbance simulation
-    metrics stability)
+# The core library: model, control, integration, trajectory, disturbance, environment (wind),
+# sensors, simulation, metrics, stability. It never reads files (PX4 habit): scenario files are read by src/scenario.
+set(QUADSMC_CORE_CONCERNS common model control integration trajectory disturbance environment
+    sensors simulation metrics stability)
 set(QUADSMC_CORE_SOURCES)
 foreach(concern IN LISTS QUADSMC_CORE_CONCERNS)
   file(GLOB concern_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${concern}/*.cpp)

@@ -1,10 +1,10 @@
 // Counter-based draws and the normal distribution (docs/sweeps.md "Random numbers").
-#include "quadsmc/sweep/random.hpp"
+#include "quadsmc/common/random.hpp"
 
 #include <cmath>
 #include <limits>
 
-namespace quadsmc::sweep {
+namespace quadsmc {
 namespace {
 
 // Horner evaluation of c[0] + c[1] r + ... + c[7] r^7.
@@ -100,4 +100,4 @@ double NormalCdf(double x) { return 0.5 * std::erfc(-x * 0.70710678118654752440)
 
 double NormalUpperTail(double x) { return 0.5 * std::erfc(x * 0.70710678118654752440); }
 
-}  // namespace quadsmc::sweep
+}  // namespace quadsmc
