@@ -1,5 +1,6 @@
 # The core library: model, control, integration, trajectory, disturbance, environment (wind),
-# sensors, simulation, metrics, stability. It never reads files (PX4 habit): scenario files are read by src/scenario.
+# sensors, simulation, metrics, stability. It never reads files (PX4 habit): scenario files are
+# read by src/scenario.
 set(QUADSMC_CORE_CONCERNS common model control integration trajectory disturbance environment
     sensors simulation metrics stability)
 set(QUADSMC_CORE_SOURCES)
