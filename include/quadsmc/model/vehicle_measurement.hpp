@@ -1,6 +1,8 @@
 #pragma once
 /// @file What a controller sees of the vehicle: the seam between plant models and controllers.
 
+#include <optional>
+
 #include "quadsmc/common/types.hpp"
 #include "quadsmc/model/euler_trig.hpp"
 
@@ -13,6 +15,8 @@ struct InitialCondition {
   Vec3 velocity = Vec3::Zero();     ///< v_W [m/s]
   Vec3 euler = Vec3::Zero();        ///< (phi, theta, psi) [rad]
   Vec3 euler_rates = Vec3::Zero();  ///< (phi', theta', psi') [rad/s] (docs/model.md §1)
+  std::optional<Vec3> body_rates;
+  std::optional<Vec4> rotor_speeds;
 };
 
 /// The same quantities as measured at one instant, with the sines and cosines of the Euler
