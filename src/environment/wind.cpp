@@ -115,7 +115,7 @@ DrydenParameters DrydenParametersOf(const WindConfig& c) {
 WindField::WindField(const WindConfig& config, double step)
     : model_(config.model), seed_(config.seed), mean_(config.mean) {
   config.Validate();
-  RequirePositive("wind step", step);
+  RequirePositive("step", step);
   parameters_ = DrydenParametersOf(config);
   if (model_ != WindModel::kDryden) return;
 

@@ -44,7 +44,7 @@ void SensorConfig::Validate(std::string_view prefix) const {
 
 SensorModel::SensorModel(const SensorConfig& config, double control_period) : config_(config) {
   config_.Validate();
-  RequirePositive("sensors control_period", control_period);
+  RequirePositive("control_period", control_period);
   enabled_ = config_.enabled();
   bias_step_ = config_.gyro_bias_walk * std::sqrt(control_period);
   static_assert(std::size(kChannelNames) == kChannels);

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quadsmc/common/validation.hpp"
@@ -239,22 +240,20 @@ void ExpectRejected(const SensorConfig& c, const std::string& field) {
 
 TEST(SensorConfig, ValidateNamesTheField) {
   EXPECT_NO_THROW(SensorConfig{}.Validate());
+  // Each noise field: negative, infinite or NaN is rejected under its own name.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (double bad : {-1e-3, kInf, std::numeric_limits<double>::quiet_NaN()}) {
+    for (auto [field, member] : {std::pair{"position_noise", &SensorConfig::position_noise},
+                                 std::pair{"velocity_noise", &SensorConfig::velocity_noise},
+                                 std::pair{"attitude_noise", &SensorConfig::attitude_noise},
+                                 std::pair{"rate_noise", &SensorConfig::rate_noise},
+                                 std::pair{"gyro_bias_walk", &SensorConfig::gyro_bias_walk}}) {
+      SensorConfig c;
+      c.*member = bad;
+      ExpectRejected(c, std::string("sensors.") + field);
+    }
+  }
   SensorConfig c;
-  c.position_noise = -1e-3;
-  ExpectRejected(c, "sensors.position_noise");
-  c = {};
-  c.velocity_noise = std::numeric_limits<double>::infinity();
-  ExpectRejected(c, "sensors.velocity_noise");
-  c = {};
-  c.attitude_noise = -0.1;
-  ExpectRejected(c, "sensors.attitude_noise");
-  c = {};
-  c.rate_noise = std::numeric_limits<double>::quiet_NaN();
-  ExpectRejected(c, "sensors.rate_noise");
-  c = {};
-  c.gyro_bias_walk = -1.0;
-  ExpectRejected(c, "sensors.gyro_bias_walk");
-  c = {};
   c.delay = -1;
   ExpectRejected(c, "sensors.delay");
   c.delay = kMaxSensorDelay + 1;

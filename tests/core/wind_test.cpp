@@ -87,6 +87,22 @@ TEST(WindDryden, StdIsSigmaAtEveryStep) {
   }
 }
 
+// The filter states start from a draw of the stationary distribution: across seeds, the very
+// first sample already has std sigma (no warm-up transient). 20000 seeds: a sample std's
+// relative std is 1/sqrt(40000) = 0.5 %, so 3 % is a six-sigma bound.
+TEST(WindDryden, FirstSampleIsStationary) {
+  WindConfig c = TestDryden();
+  const int seeds = 20'000;
+  Vec3 sum2 = Vec3::Zero();
+  for (int s = 0; s < seeds; ++s) {
+    c.seed = 1000 + static_cast<std::uint64_t>(s);
+    WindField field(c, 0.002);
+    sum2 += (field.Next() - c.mean).cwiseAbs2();
+  }
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(std::sqrt(sum2[i] / seeds) / c.sigma[i], 1.0, 0.03) << "axis " << i;
+}
+
 // The u samples are an AR(1) with coefficient exp(-V h / L_u); the v and w samples have the
 // Dryden transverse correlation exp(-r) (1 - r / 2), r = V h / L (the filter's impulse response
 // convolved with itself). At h = 20 ms: u 0.9048374, v 0.9048374 * 0.95, w 0.8187308 * 0.9. The
@@ -115,7 +131,7 @@ double SampledDrydenPsd(bool first_order, double sigma, double length, double sp
                         double f) {
   const double fs = 1.0 / h;
   double s = 0.0;
-  for (int k = -2000; k <= 2000; ++k)
+  for (int k = -200; k <= 200; ++k)
     s += DrydenPsd(first_order, sigma, length, speed, std::abs(f + k * fs));
   return s;
 }
