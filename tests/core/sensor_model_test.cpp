@@ -23,6 +23,13 @@ VehicleMeasurement Truth() {
                                 Vec3(-0.01, 0.02, 0.03));
 }
 
+/// Truth() with position x = j: sample j is recognisable after a delay.
+VehicleMeasurement Ramp(int j) {
+  VehicleMeasurement m = Truth();
+  m.position[0] = j;
+  return m;
+}
+
 /// The 12 channels of a measurement: position, velocity, Euler angles, Euler rates.
 std::array<double, 12> Channels(const VehicleMeasurement& m) {
   std::array<double, 12> c{};
@@ -129,9 +136,7 @@ TEST(SensorModel, DelayIsExactlyDelaySamples) {
   c.delay = 3;
   SensorModel delayed(c, 0.01);
   for (int j = 0; j < 20; ++j) {
-    VehicleMeasurement truth = Truth();
-    truth.position[0] = j;  // a ramp
-    const VehicleMeasurement m = delayed.Sense(truth);
+    const VehicleMeasurement m = delayed.Sense(Ramp(j));
     EXPECT_EQ(m.position[0], std::max(j - 3, 0)) << "sample " << j;
   }
   // With noise: the delayed stream is the undelayed one shifted by `delay` samples, bit for bit.
@@ -143,10 +148,8 @@ TEST(SensorModel, DelayIsExactlyDelaySamples) {
   SensorModel a(c, 0.01), b(now, 0.01);
   std::vector<VehicleMeasurement> undelayed;
   for (int j = 0; j < 50; ++j) {
-    VehicleMeasurement truth = Truth();
-    truth.velocity[2] = 0.1 * j;
-    undelayed.push_back(b.Sense(truth));
-    ASSERT_TRUE(BitEqual(a.Sense(truth), undelayed[static_cast<std::size_t>(std::max(j - 3, 0))]))
+    undelayed.push_back(b.Sense(Ramp(j)));
+    ASSERT_TRUE(BitEqual(a.Sense(Ramp(j)), undelayed[static_cast<std::size_t>(std::max(j - 3, 0))]))
         << "sample " << j;
   }
 }
@@ -207,24 +210,18 @@ TEST(SensorModel, ReproducibleAndResettable) {
   SensorModel a(c, 0.01), b(c, 0.01);
   std::vector<VehicleMeasurement> first;
   for (int j = 0; j < 200; ++j) {
-    VehicleMeasurement truth = Truth();
-    truth.position[0] = 0.01 * j;
-    first.push_back(a.Sense(truth));
-    ASSERT_TRUE(BitEqual(first.back(), b.Sense(truth)));
+    first.push_back(a.Sense(Ramp(j)));
+    ASSERT_TRUE(BitEqual(first.back(), b.Sense(Ramp(j))));
   }
   a.Reset();
   for (int j = 0; j < 200; ++j) {
-    VehicleMeasurement truth = Truth();
-    truth.position[0] = 0.01 * j;
-    ASSERT_TRUE(BitEqual(first[static_cast<std::size_t>(j)], a.Sense(truth)));
+    ASSERT_TRUE(BitEqual(first[static_cast<std::size_t>(j)], a.Sense(Ramp(j))));
   }
   c.seed = 2;
   SensorModel d(c, 0.01);
   int same = 0;
   for (int j = 0; j < 200; ++j) {
-    VehicleMeasurement truth = Truth();
-    truth.position[0] = 0.01 * j;
-    same += d.Sense(truth).position == first[static_cast<std::size_t>(j)].position;
+    same += d.Sense(Ramp(j)).position == first[static_cast<std::size_t>(j)].position;
   }
   EXPECT_EQ(same, 0);
 }
