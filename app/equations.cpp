@@ -218,6 +218,14 @@ void Controller(std::ostream& o, const Se3Config& c, const VehicleParameters& n,
     << ", c = " << F(model.yaw_input_coefficient) << "\n```\n\n";
 }
 
+void Controller(std::ostream& o, const OpenLoopConfig& c, const VehicleParameters& n,
+                const ModelOptions&) {
+  o << "### Controller `" << c.name << "` (kind open-loop, docs/realism.md)\n\n"
+    << "```\n"
+    << "u1 = " << F(c.thrust_to_weight) << " m g,  m = " << F(n.mass) << ", g = " << F(n.gravity)
+    << ";  u2 = u3 = u4 = 0\n```\n\n";
+}
+
 }  // namespace
 
 void WriteEquations(const scenario::Scenario& s, std::ostream& o) {

@@ -166,6 +166,11 @@ json MetricsJson(const scenario::Scenario& s, const std::vector<RunRecord>& runs
         st.applicable && st.settled ? NumberOrNull(st.settling_time) : json(nullptr);
     step[std::string(kStepOvershoot)] =
         st.applicable ? NumberOrNull(st.overshoot_percent) : json(nullptr);
+    if (!r.metrics.rotor_saturation.empty()) {
+      json& sat = jr[std::string(kRotorSaturationName)] = json::object();
+      for (std::size_t i = 0; i < r.metrics.rotor_saturation.size(); ++i)
+        sat["w" + std::to_string(i + 1)] = NumberOrNull(r.metrics.rotor_saturation[i]);
+    }
     j["runs"].push_back(jr);
   }
   return j;
@@ -203,6 +208,10 @@ std::string MetricsCsv(const std::vector<RunRecord>& runs, const scenario::Scena
       row(kStepMetricsName, comp, kStepChannel, kStepOvershoot,
           ShortestDouble(st.overshoot_percent));
     }
+    const std::string comp = r.completed() ? "true" : "false";
+    for (std::size_t i = 0; i < r.metrics.rotor_saturation.size(); ++i)
+      row(kRotorSaturationName, comp, "w" + std::to_string(i + 1), kSaturatedFraction,
+          ShortestDouble(r.metrics.rotor_saturation[i]));
   }
   return out;
 }

@@ -103,6 +103,16 @@ QUADSMC_ENUM_TABLE(DivergenceReason, {DivergenceReason::kNone, "none", ""},
                    {DivergenceReason::kPositionLimit, "position_limit",
                     "a position coordinate beyond limits.max_position"})
 
+// docs/realism.md: rotors and wind.
+QUADSMC_ENUM_TABLE(RotorDynamics,
+                   {RotorDynamics::kIdeal, "ideal", "each rotor at its (clipped) command (default)"},
+                   {RotorDynamics::kFirstOrder, "first-order",
+                    "each rotor speed lags its command: w' = (w_cmd - w) / time_constant"})
+QUADSMC_ENUM_TABLE(WindModel, {WindModel::kNone, "none", "still air (default)"},
+                   {WindModel::kConstant, "constant", "the mean wind only"},
+                   {WindModel::kDryden, "dryden",
+                    "the mean wind plus Dryden turbulence (MIL-HDBK-1797 low altitude)"})
+
 #undef QUADSMC_ENUM_TABLE
 
 }  // namespace quadsmc

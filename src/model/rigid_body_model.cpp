@@ -1,6 +1,7 @@
 #include "quadsmc/model/rigid_body_model.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 #include "quadsmc/model/euler_rate_coefficients.hpp"
@@ -39,6 +40,7 @@ RigidBodyModel::RigidBodyModel(const VehicleParameters& params, const ModelOptio
   torque_map_.row(0) = l * m.row(1);
   torque_map_.row(1) = l * m.row(2);
   torque_map_.row(2) = c * m.row(3);
+  torque_map_scale_ = Vec3(l, l, c);
   // The paper's rotational drag torques r_4 l p, r_5 l q and r_6 r (or r_6 l r, docs/model.md
   // §13 item 4) on the body rates.
   rot_drag_ = Vec3(params.drag[3] * l, params.drag[4] * l,
@@ -69,10 +71,31 @@ RigidBodyModel::RigidBodyModel(const VehicleParameters& params, const ModelOptio
 RigidBodyModel::Input RigidBodyModel::PrepareInput(const Vec4& u) const {
   Input in;
   in.u = u;
-  const Vec4 w = (mixer_.inverse() * u).cwiseMax(0.0).cwiseSqrt();
+  const Vec4 squares = mixer_.inverse() * u;
+  // Without the mixer's clamp (docs/model.md §3) ideal rotors reverse: a negative square is
+  // realised as asked, as the paper's model applies any u. Lagging rotors never reverse.
+  const bool reversible = !first_order_ && !options_.mixer.clamp_negative_squares;
+  bool clipped = false;
   for (int i = 0; i < 4; ++i) {
-    in.saturated[i] = w[i] < speed_min_ || w[i] > speed_max_;
-    in.commanded_speeds[i] = math::Clamp(w[i], speed_min_, speed_max_);
+    const bool negative = squares[i] < 0.0 || !(squares[i] >= 0.0);
+    // A negative square asks for thrust a rotor cannot give: clipped at its lowest speed too.
+    const bool below = reversible ? !negative && squares[i] < speed_min_ * speed_min_
+                                  : negative || squares[i] < speed_min_ * speed_min_;
+    in.saturated[i] = below || squares[i] > speed_max_ * speed_max_;
+    in.commanded_speeds[i] =
+        math::Clamp(math::Sqrt(std::max(squares[i], 0.0)), speed_min_, speed_max_);
+    clipped = clipped || in.saturated[i];
+  }
+  if (clipped) {
+    Vec4 realised = in.commanded_speeds.cwiseProduct(in.commanded_speeds);
+    for (int i = 0; i < 4; ++i)
+      if (reversible && squares[i] < 0.0) realised[i] = squares[i];
+    in.thrust = thrust_row_.dot(realised);
+    in.torque = torque_map_ * realised;
+  } else {
+    in.thrust = u[0];
+    in.torque = Vec3(torque_map_scale_[0] * u[1], torque_map_scale_[1] * u[2],
+                     torque_map_scale_[2] * u[3]);
   }
   return in;
 }

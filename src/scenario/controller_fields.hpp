@@ -5,6 +5,7 @@
 
 #include <tuple>
 
+#include "quadsmc/control/open_loop.hpp"
 #include "quadsmc/control/pid_cascade.hpp"
 #include "quadsmc/control/se3_controller.hpp"
 #include "strict_reader.hpp"
@@ -57,6 +58,12 @@ inline auto FieldsOf(const Se3Config*) {
                     Field{"velocity_gain", &K::velocity_gain, kSe3Gain},
                     Field{"attitude_gain", &K::attitude_gain, kSe3Gain},
                     Field{"rate_gain", &K::rate_gain, kSe3Gain}};
+}
+
+/// Up to ten times the weight: far beyond any vehicle's thrust-to-weight ratio.
+inline auto FieldsOf(const OpenLoopConfig*) {
+  return std::tuple{Field{"thrust_to_weight", &OpenLoopConfig::thrust_to_weight,
+                          NumberDomain{NumberDomain::kClosed, 0.0, 10.0}}};
 }
 
 /// A configuration whose keys are one FieldsOf list.

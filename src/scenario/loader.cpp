@@ -4,6 +4,7 @@
 #include <set>
 
 #include "controller_fields.hpp"
+#include "realism_fields.hpp"
 #include "internal.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/metrics/metrics.hpp"
@@ -38,6 +39,7 @@ constexpr Domain kGain = Closed(0.0, 1e4);           // reaching gains [m/s^2, r
 constexpr Domain kSlope = LeftOpen(0.0, 1e3);        // surface slopes c [1/s]
 constexpr Domain kRate = Closed(-1e3, 1e3);          // angular frequencies, rates [rad/s]
 constexpr Domain kInertia = Closed(1e-12, 1e6);      // [kg m^2]
+constexpr Domain kInertiaProduct = Closed(-1e6, 1e6);  // products of inertia [kg m^2]
 constexpr Domain kCoefficient = Closed(1e-15, 1e3);  // rotor thrust and torque coefficients
 constexpr Domain kLength = Closed(-1e6, 1e6);        // positions and amplitudes [m]
 constexpr Domain kPositiveLength = LeftOpen(0.0, 1e6);
@@ -61,7 +63,17 @@ void ReadVehicleFields(Reader& r, VehicleParameters& p) {
            Field{"rotor_inertia", &V::rotor_inertia, Closed(0.0, 1.0)},
            Field{"drag", &V::drag, Closed(0.0, 1e3)},
            Field{"thrust_coefficient", &V::thrust_coefficient, kCoefficient},
-           Field{"torque_coefficient", &V::torque_coefficient, kCoefficient});
+           Field{"torque_coefficient", &V::torque_coefficient, kCoefficient},
+           Field{"inertia_xy", &V::inertia_xy, kInertiaProduct},
+           Field{"inertia_xz", &V::inertia_xz, kInertiaProduct},
+           Field{"inertia_yz", &V::inertia_yz, kInertiaProduct});
+}
+
+// The fields of a realism section (realism_fields.hpp), then its unknown keys refused.
+template <class T>
+void ReadSection(Reader r, T& object) {
+  std::apply([&](const auto&... field) { r.Fields(object, field...); }, detail::FieldsOf(&object));
+  r.Finish();
 }
 
 VehicleParameters PresetOrFail(Reader& r, std::string_view key, const std::string& def,
@@ -416,6 +428,17 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
   } else {
     root.Get("plant");
   }
+  // A vehicle preset brings its rotors and aerodynamics to a plant that has them (the paper's
+  // model has neither); the sections' keys override them.
+  if (sim.plant_model != EulerRateModel::kName) {
+    const std::string& preset = s.plant_preset.empty() ? s.vehicle_preset : s.plant_preset;
+    sim.rotors = RotorPresetOf(preset);
+    sim.aero = AeroPresetOf(preset);
+  }
+  ReadSection(root.Sub("rotors"), sim.rotors);
+  ReadSection(root.Sub("aero"), sim.aero);
+  ReadSection(root.Sub("sensors"), sim.sensors);
+  ReadSection(root.Sub("wind"), sim.wind);
   sim.model = ReadModel(root.Sub("model"));
   sim.reference = ReadReference(root.Sub("reference"));
   s.disturbance = ReadDisturbance(root.Sub("disturbance"));
@@ -426,6 +449,13 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
     r.Fields(sim.initial, Field{"position", &I::position, kLength},
              Field{"velocity", &I::velocity, kSpeed}, Field{"euler", &I::euler, Closed(-kPi, kPi)},
              Field{"euler_rates", &I::euler_rates, kRate});
+    if (r.Has("body_rates")) sim.initial.body_rates = r.Vector3("body_rates", Vec3::Zero(), kRate);
+    r.Get("body_rates");
+    if (r.Has("rotor_speeds")) {
+      const auto w = r.Numbers<4>("rotor_speeds", {}, Closed(0.0, 1e6));
+      sim.initial.rotor_speeds = Vec4(w[0], w[1], w[2], w[3]);
+    }
+    r.Get("rotor_speeds");
     r.Finish();
   }
   {

@@ -9,6 +9,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -129,6 +131,16 @@ class StrictReader {
   void Read(std::string_view k, AxisArray& v, NumberDomain d) { v = Axes(k, v, d); }
   void Read(std::string_view k, Vec3& v, NumberDomain d) { v = Vector3(k, v, d); }
   void Read(std::string_view k, bool& v, NumberDomain) { v = Bool(k, v); }
+  /// An integer in the domain's [lo, hi] (a closed domain).
+  void Read(std::string_view k, int& v, NumberDomain d) {
+    v = static_cast<int>(Integer(k, v, static_cast<std::int64_t>(d.lo),
+                                 static_cast<std::int64_t>(d.hi)));
+  }
+  /// A seed: any integer TOML holds from 0 up (a TOML integer is a signed 64-bit one).
+  void Read(std::string_view k, std::uint64_t& v, NumberDomain) {
+    v = static_cast<std::uint64_t>(
+        Integer(k, static_cast<std::int64_t>(v), 0, std::numeric_limits<std::int64_t>::max()));
+  }
   void Read(std::string_view k, std::string& v, NumberDomain) { v = String(k, v); }
   template <class E>
   requires std::is_enum_v<E>

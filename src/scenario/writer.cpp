@@ -4,7 +4,9 @@
 #include "controller_fields.hpp"
 #include "internal.hpp"
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/model/euler_rate_model.hpp"
 #include "quadsmc/scenario/names.hpp"
+#include "realism_fields.hpp"
 
 namespace quadsmc::scenario {
 namespace {
@@ -91,6 +93,11 @@ void WriteVehicle(Writer& w, const VehicleParameters& p) {
   w.Key("drag", Floats(p.drag));
   w.Key("thrust_coefficient", p.thrust_coefficient);
   w.Key("torque_coefficient", p.torque_coefficient);
+  if (p.inertia_xy != 0.0 || p.inertia_xz != 0.0 || p.inertia_yz != 0.0) {
+    w.Key("inertia_xy", p.inertia_xy);
+    w.Key("inertia_xz", p.inertia_xz);
+    w.Key("inertia_yz", p.inertia_yz);
+  }
 }
 
 bool SameVehicle(const VehicleParameters& a, const VehicleParameters& b) {
@@ -98,7 +105,8 @@ bool SameVehicle(const VehicleParameters& a, const VehicleParameters& b) {
          a.inertia_x == b.inertia_x && a.inertia_y == b.inertia_y && a.inertia_z == b.inertia_z &&
          a.rotor_inertia == b.rotor_inertia && a.drag == b.drag &&
          a.thrust_coefficient == b.thrust_coefficient &&
-         a.torque_coefficient == b.torque_coefficient;
+         a.torque_coefficient == b.torque_coefficient && a.inertia_xy == b.inertia_xy &&
+         a.inertia_xz == b.inertia_xz && a.inertia_yz == b.inertia_yz;
 }
 
 void WriteReference(Writer& w, const ReferenceSpec& spec) {
@@ -163,6 +171,33 @@ void WriteControllerFields(Writer& w, const ControllerConfig& c) {
 
 std::string Value(double v) { return Float(v); }
 std::string Value(const Vec3& v) { return Vec(v); }
+std::string Value(bool v) { return Bool(v); }
+std::string Value(int v) { return std::to_string(v); }
+std::string Value(std::uint64_t v) { return std::to_string(v); }
+template <class E>
+requires std::is_enum_v<E>
+std::string Value(E e) { return Name(e); }
+
+// A value TOML spells as a finite number (or is not a number at all); inf and nan stand for
+// "unset" in the realism sections and are left out (realism_fields.hpp).
+bool Spelled(double v) { return std::isfinite(v); }
+bool Spelled(const Vec3& v) { return v.allFinite(); }
+template <class T>
+bool Spelled(const T&) {
+  return true;
+}
+
+// A realism section: its fields in list order, each that has a finite value.
+template <class T>
+void WriteSection(Writer& w, std::string_view table, const T& object) {
+  w.Table(table);
+  std::apply(
+      [&](const auto&... field) {
+        ((Spelled(object.*field.member) ? w.Key(field.key, Value(object.*field.member)) : void()),
+         ...);
+      },
+      detail::FieldsOf(&object));
+}
 
 // The kinds whose keys are one field list (controller_fields.hpp), in its order.
 template <detail::FlatControllerConfig K>
@@ -201,6 +236,13 @@ std::string ScenarioToToml(const Scenario& s) {
     w.Comment("the simulated vehicle differs from what the controllers assume ([vehicle])");
     WriteVehicle(w, sim.plant);
   }
+  // The paper's plant has neither (it refuses them): its effective scenario stays as it was.
+  if (sim.plant_model != EulerRateModel::kName) {
+    WriteSection(w, "rotors", sim.rotors);
+    WriteSection(w, "aero", sim.aero);
+  }
+  if (sim.sensors.enabled()) WriteSection(w, "sensors", sim.sensors);
+  if (sim.wind.model != WindModel::kNone) WriteSection(w, "wind", sim.wind);
 
   w.Table("model");
   w.Key("gravity", Name(sim.model.gravity));
@@ -244,6 +286,8 @@ std::string ScenarioToToml(const Scenario& s) {
   w.Key("velocity", Vec(sim.initial.velocity));
   w.Key("euler", Vec(sim.initial.euler));
   w.Key("euler_rates", Vec(sim.initial.euler_rates));
+  if (sim.initial.body_rates) w.Key("body_rates", Vec(*sim.initial.body_rates));
+  if (sim.initial.rotor_speeds) w.Key("rotor_speeds", Floats(*sim.initial.rotor_speeds));
 
   w.Table("simulation");
   w.Key("integrator", Name(sim.integrator));

@@ -6,9 +6,10 @@
 namespace quadsmc {
 
 LogLayout::LogLayout(std::span<const std::string_view> controller_columns,
-                     std::span<const std::string_view> plant_columns)
+                     std::span<const std::string_view> plant_columns, LogExtras extras)
     : controller_(static_cast<int>(controller_columns.size())),
-      plant_(static_cast<int>(plant_columns.size())) {
+      plant_(static_cast<int>(plant_columns.size())),
+      extras_(extras) {
   if (controller_ > kMaxControllerLogColumns || plant_ > kMaxPlantLogColumns)
     throw std::invalid_argument("LogLayout: more columns than a LogRow holds");
   names_ = {"t",      "x",      "y",       "z",       "phi",       "theta",   "psi",   "vx",
@@ -20,6 +21,12 @@ LogLayout::LogLayout(std::span<const std::string_view> controller_columns,
   for (const char* axis : {"d_x", "d_y", "d_z", "d_phi", "d_theta", "d_psi"})
     names_.emplace_back(axis);
   for (std::string_view c : plant_columns) names_.emplace_back(c);
+  if (extras_.wind)
+    for (const char* c : {"wind_x", "wind_y", "wind_z"}) names_.emplace_back(c);
+  if (extras_.sensed)
+    for (const char* c : {"x_meas", "y_meas", "z_meas", "phi_meas", "theta_meas", "psi_meas",
+                          "vx_meas", "vy_meas", "vz_meas", "p_meas", "q_meas", "r_meas"})
+      names_.emplace_back(c);
 }
 
 int LogLayout::IndexOf(std::string_view name) const {
@@ -42,7 +49,9 @@ void LogLayout::Flatten(const LogRow& r, double* out) const {
   put(r.rotor_speeds);
   out = std::copy_n(r.controller.begin(), controller_, out);
   put(r.disturbance);
-  std::copy_n(r.plant.begin(), plant_, out);
+  out = std::copy_n(r.plant.begin(), plant_, out);
+  if (extras_.wind) put(r.wind);
+  if (extras_.sensed) put(r.sensed);
 }
 
 }  // namespace quadsmc

@@ -58,6 +58,36 @@ void SimulationConfig::Validate() const {
   RequireOpenInterval("limits.max_tilt", limits.max_tilt, 0.0, kPi);
   RequirePositive("limits.max_position", limits.max_position);
   metrics.Validate(duration);
+
+  rotors.Validate("rotors");
+  aero.Validate("aero");
+  wind.Validate("wind");
+  sensors.Validate("sensors");
+  if (initial.body_rates)
+    for (int i = 0; i < 3; ++i)
+      RequireFinite("initial.body_rates[" + std::to_string(i) + "]", (*initial.body_rates)[i]);
+  if (initial.rotor_speeds)
+    for (int i = 0; i < 4; ++i)
+      RequireClosedInterval("initial.rotor_speeds[" + std::to_string(i) + "]",
+                            (*initial.rotor_speeds)[i], rotors.speed_min, rotors.speed_max);
+  // The paper's model applies u instantly through its own drag: what only a rigid body has is
+  // refused there rather than silently ignored.
+  if (plant_model == EulerRateModel::kName) {
+    const std::string needs = "its default with plant.model = \"euler-rate\" (set plant.model = "
+                              "\"rigid-body\" for this)";
+    if (!rotors.is_default()) throw ValidationError("rotors", "non-default settings", needs);
+    if (!aero.is_default()) throw ValidationError("aero", "non-default settings", needs);
+    if (initial.body_rates) throw ValidationError("initial.body_rates", "set", needs);
+    if (initial.rotor_speeds) throw ValidationError("initial.rotor_speeds", "set", needs);
+    for (const auto& [name, v] : {std::pair{"inertia_xy", plant.inertia_xy},
+                                  std::pair{"inertia_xz", plant.inertia_xz},
+                                  std::pair{"inertia_yz", plant.inertia_yz}})
+      if (v != 0.0) throw ValidationError(std::string("plant.") + name, FormatDouble(v), "0 " + needs);
+  }
+  if (sensors.enabled() && timing != ControllerTiming::kSampled)
+    throw ValidationError("sensors", "noise or delay with simulation.timing = \"continuous\"",
+                          "sensor effects only in sampled timing (a sensor samples at the "
+                          "control period)");
 }
 
 std::size_t SimulationConfig::StepCount() const {
@@ -188,7 +218,7 @@ struct LoopImpl final : Simulation::Impl {
     state_copy = loop.state();
     return {state_copy.data(), static_cast<std::size_t>(state_copy.size())};
   }
-  const LogLayout& layout() const override { return *ClosedLoop<P, C>::Layout(); }
+  const LogLayout& layout() const override { return *loop.Layout(); }
 };
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/metrics/metric_names.hpp"
 #include "quadsmc/scenario/names.hpp"
+#include "quadsmc/simulation/registry.hpp"
 
 namespace quadsmc::sweep {
 namespace {
@@ -55,6 +56,10 @@ MetricLayout MetricLayout::ForSimulation(const SimulationConfig& config) {
     l.names.push_back(name(kStepMetricsName, "", kStepSettlingTime));
     l.names.push_back(name(kStepMetricsName, "", kStepOvershoot));
   }
+  l.rotor_saturation = PlantReportsRotorSaturation(config.plant_model);
+  if (l.rotor_saturation)
+    for (const char* w : {"w1", "w2", "w3", "w4"})
+      l.names.push_back(name(kRotorSaturationName, w, kSaturatedFraction));
   return l;
 }
 
@@ -78,6 +83,11 @@ void MetricLayout::Extract(const Metrics& metrics, double* out) const {
     const StepMetrics& s = metrics.z_step;
     o[0] = s.applicable && s.settled ? s.settling_time : kNan;
     o[1] = s.applicable ? s.overshoot_percent : kNan;
+  }
+  if (rotor_saturation) {
+    double* o = out + windows.size() * kPerWindow + (z_step ? 2 : 0);
+    for (std::size_t i = 0; i < 4; ++i)
+      o[i] = i < metrics.rotor_saturation.size() ? metrics.rotor_saturation[i] : kNan;
   }
 }
 

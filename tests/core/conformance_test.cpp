@@ -141,11 +141,33 @@ TYPED_TEST(Conformance, HoverIsAnEquilibrium) {
     }
 }
 
+// Whether a controller kind tracks the reference (every kind but one that says it does not).
+template <class C>
+constexpr bool TracksReference() {
+  if constexpr (requires { C::kTracksReference; })
+    return C::kTracksReference;
+  else
+    return true;
+}
+
 TYPED_TEST(Conformance, AStepIsTrackedAndNothingBecomesNonFinite) {
   // From the origin to hover at (0, 0, 1) m: a 1 m climb. From 35 s on, the position error is
   // below 1 cm and the attitude error below 0.01 rad. The slowest registered preset sets the
   // horizon: CSMC's Table 2 gain on z, K = 0.1 m/s^2, reaches the surface from s(0) = -c * 1 m
   // = -2.5 m/s in |s(0)| / K = 25 s; on it, the error decays with the time constant 1/c = 0.4 s.
+  // The open-loop kind holds its thrust: it must stay at rest on the ground instead (below).
+  if constexpr (!TracksReference<typename TypeParam::Controller>()) {
+    for (const Variant& v : Variants())
+      for (const auto& c : TestFixture::Presets()) {
+        const RunResult r =
+            TestFixture::Fly(HoverExperiment(v, TypeParam::Plant::kName, Vec3::Zero(), 40.0), c);
+        ASSERT_TRUE(r.completed()) << v.Name() << " " << c.name << ": " << r.Describe();
+        EXPECT_TRUE(AllFinite(r)) << v.Name() << " " << c.name;
+        for (const LogRow& row : r.log)
+          for (int i = 0; i < 3; ++i) ASSERT_LT(std::abs(row.position[i]), 1e-9) << v.Name();
+      }
+    return;
+  }
   for (const Variant& v : Variants())
     for (const auto& c : TestFixture::Presets()) {
       const RunResult r =
@@ -243,8 +265,10 @@ TYPED_TEST(Conformance, StepApiFliesTheFlightOfSimulate) {
 TYPED_TEST(Conformance, FinishAfterFinishFliesTheFlightAgain) {
   // Finish leaves the loop unprepared: a second Finish (or Step, or Run) starts again from the
   // configured initial condition instead of reading a spent result.
+  // The 1 m climb that every pair flies to the end (the paper's flight diverges for some pairs
+  // on the rigid body: docs/realism.md).
   const Variant v{IntegratorKind::kOde3, ControllerTiming::kSampled};
-  const SimulationConfig cfg = PaperExperiment(v, TypeParam::Plant::kName, 31.0);
+  const SimulationConfig cfg = HoverExperiment(v, TypeParam::Plant::kName, Vec3::Zero(), 31.0);
   for (const auto& c : TestFixture::Presets()) {
     auto loop = TestFixture::Make(cfg, c);
     const RunResult first = loop.Finish();

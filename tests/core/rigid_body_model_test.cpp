@@ -134,7 +134,7 @@ TEST(RigidBodyModel, GyroscopicTorqueHasThePaperModelsPhysicalSigns) {
   const VehicleParameters p = PaperTable1Parameters();
   const ModelOptions o;  // PitchGyroSign::kPhysical
   RotorConfig with, without;
-  with.gyroscopic = true;
+  without.gyroscopic = false;
   const RigidBodyModel rigid(p, o, with, AeroConfig{}), rigid0(p, o, without, AeroConfig{});
   VehicleParameters p0 = p;
   p0.rotor_inertia = 0.0;
@@ -394,7 +394,7 @@ TEST(RotorConfig, RejectsOutOfDomainValuesNamingFieldValueAndRange) {
   r.speed_max = std::nan("");
   ExpectRejected(r, "rotors.speed_max", "nan", "> rotors.speed_min = 300");
   r = {};
-  r.gyroscopic = true;
+  r.gyroscopic = false;
   EXPECT_FALSE(r.is_default());
   AeroConfig a;
   EXPECT_TRUE(a.is_default());

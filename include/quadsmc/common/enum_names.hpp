@@ -56,6 +56,8 @@ QUADSMC_DECLARE_ENUM_TABLE(DisturbanceShape)
 QUADSMC_DECLARE_ENUM_TABLE(Axis)
 QUADSMC_DECLARE_ENUM_TABLE(RunStatus)
 QUADSMC_DECLARE_ENUM_TABLE(DivergenceReason)
+QUADSMC_DECLARE_ENUM_TABLE(RotorDynamics)
+QUADSMC_DECLARE_ENUM_TABLE(WindModel)
 #undef QUADSMC_DECLARE_ENUM_TABLE
 
 /// The name of an enum value ("?" for a value missing from its table: a programming error).

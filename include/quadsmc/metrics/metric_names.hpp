@@ -49,4 +49,9 @@ inline constexpr std::string_view kStepSettled = "settled";
 inline constexpr std::string_view kStepSettlingTime = "settling_time";
 inline constexpr std::string_view kStepOvershoot = "overshoot_percent";
 
+/// Rotor saturation (Metrics::rotor_saturation): a pseudo-window of metrics.json, metrics.csv and
+/// samples.csv, with channels w1..w4.
+inline constexpr std::string_view kRotorSaturationName = "rotor_saturation";
+inline constexpr std::string_view kSaturatedFraction = "saturated_fraction";
+
 }  // namespace quadsmc

@@ -76,6 +76,9 @@ struct StepMetrics {
 struct Metrics {
   std::vector<WindowMetrics> windows;
   StepMetrics z_step;
+  /// Per rotor, the fraction of the recorded major steps whose command was clipped at a speed
+  /// limit; empty for a plant without rotor limits (the paper's model).
+  std::vector<double> rotor_saturation;
 };
 
 /// Accumulates metrics sample by sample. Construct (allocates), Add (no allocation), Finish.

@@ -20,13 +20,14 @@ namespace quadsmc {
 
 /// X' = f(X, u, d) of docs/model.md §2 for scalar T (double, or a SIMD batch of doubles):
 /// x = [x y z phi theta psi x' y' z' p q r], `trig` the sines and cosines of x's Euler angles,
-/// u = (u1, u2, u3, u4), omega the signed rotor-speed sum, d the disturbance (§10). Any
-/// containers indexable by [i] with elements of T. Pure, no allocation.
-template <class T, class X, class U, class D, class XDot>
+/// u = (u1, u2, u3, u4), omega the signed rotor-speed sum, d the disturbance (§10), `wind` the
+/// world-frame wind velocity (the translational drag acts on the air-relative velocity,
+/// docs/realism.md). Any containers indexable by [i] with elements of T. Pure, no allocation.
+template <class T, class X, class U, class D, class W, class XDot>
 [[gnu::always_inline]] inline void EulerRateRightHandSide(const EulerRateCoefficients& k,
                                                           const X& x, const EulerTrigT<T>& trig,
                                                           const U& u, const T& omega, const D& d,
-                                                          XDot& xdot) {
+                                                          const W& wind, XDot& xdot) {
   const T vx = x[6], vy = x[7], vz = x[8];
   const T p = x[9], q = x[10], r = x[11];
   const T sf = trig.sin_phi, cf = trig.cos_phi;
@@ -43,9 +44,9 @@ template <class T, class X, class U, class D, class XDot>
   xdot[4] = q;
   xdot[5] = r;
   // Translational rows of §2.
-  xdot[6] = u1m * (cf * st * cp + sf * sp) - k.lin_drag_over_mass[0] * vx + dd[0];
-  xdot[7] = u1m * (cf * st * sp - sf * cp) - k.lin_drag_over_mass[1] * vy + dd[1];
-  xdot[8] = u1m * cf * ct + k.gravity_signed - k.lin_drag_over_mass[2] * vz + dd[2];
+  xdot[6] = u1m * (cf * st * cp + sf * sp) - k.lin_drag_over_mass[0] * (vx - wind[0]) + dd[0];
+  xdot[7] = u1m * (cf * st * sp - sf * cp) - k.lin_drag_over_mass[1] * (vy - wind[1]) + dd[1];
+  xdot[8] = u1m * cf * ct + k.gravity_signed - k.lin_drag_over_mass[2] * (vz - wind[2]) + dd[2];
   // Rotational rows of §2.
   xdot[9] = q * r * k.roll_coupling + k.roll_gyro * q * omega + k.roll_input * u[1] -
             k.roll_drag * p + dd[3];
@@ -76,6 +77,7 @@ class EulerRateModel {
     Vec4 u = Vec4::Zero();             ///< u1 [N], u2 [N], u3 [N], u4 [N m]
     Vec4 rotor_speeds = Vec4::Zero();  ///< w_i [rad/s] from the mixer inverse (§3)
     double omega = 0.0;                ///< signed sum -w1 + w2 - w3 + w4 [rad/s]
+    Vec3 wind = Vec3::Zero();  ///< world-frame wind [m/s], set by the loop at every major step
   };
 
   EulerRateModel(const VehicleParameters& params, const ModelOptions& options);
@@ -92,7 +94,7 @@ class EulerRateModel {
   /// EulerTrigOf(x[3], x[4], x[5]); the result is then bit-identical to the overload above.
   [[gnu::always_inline]] void Derivative(const State& x, const EulerTrig& trig, const Input& input,
                                          const Vec6& disturbance, State& xdot) const {
-    EulerRateRightHandSide(k_, x, trig, input.u, input.omega, disturbance, xdot);
+    EulerRateRightHandSide(k_, x, trig, input.u, input.omega, disturbance, input.wind, xdot);
   }
   /// The same X' at the state whose measurement is m (= Measure(x)): shares its trigonometry.
   [[gnu::always_inline]] void Derivative(const State& x, const VehicleMeasurement& m,

@@ -62,7 +62,13 @@ class RigidBodyModel {
     Vec4 u = Vec4::Zero();                 ///< the controller's (u1, u2, u3, u4)
     Vec4 commanded_speeds = Vec4::Zero();  ///< mixer inverse, clipped to [speed_min, speed_max]
     std::array<bool, 4> saturated{};       ///< which commands were clipped at a limit
-    Vec3 wind = Vec3::Zero();              ///< world-frame wind velocity [m/s], held over the step
+    /// What ideal rotors realise: u1 and (l u2, l u3, c u4) exactly where no command is clipped,
+    /// else the mixer's forward map of the clipped speeds. Exact pass-through keeps a hover
+    /// that the controller balances exactly at rest: the round trip u -> w -> M w^2 would leave
+    /// a rounding residue that a sign() law then chatters on.
+    double thrust = 0.0;         ///< [N]
+    Vec3 torque = Vec3::Zero();  ///< [N m], body frame
+    Vec3 wind = Vec3::Zero();    ///< world-frame wind velocity [m/s], held over the step
   };
 
   /// Throws ValidationError when the parameters, options or settings are out of their domains.
@@ -79,18 +85,23 @@ class RigidBodyModel {
     const double p = x[10], q = x[11], r = x[12];
     const Vec3 omega(p, q, r);
     const Vec4 speeds = first_order_ ? Vec4(x.segment<4>(13)) : input.commanded_speeds;
-    const Vec4 squares = speeds.cwiseProduct(speeds);
+    double thrust = input.thrust;
+    Vec3 tau = input.torque;
+    if (first_order_) {  // the mixer's forward map of the actual speeds
+      const Vec4 squares = speeds.cwiseProduct(speeds);
+      thrust = thrust_row_.dot(squares);
+      tau = torque_map_ * squares;
+    }
     const Mat3 rot = RotationOf(qw, qx, qy, qz);
     const Vec3 v_air = x.segment<3>(3) - input.wind;
 
     // Translational: thrust along body z, the paper's world-axis drag, gravity, disturbance.
-    const double thrust = thrust_row_.dot(squares);
     Vec3 acc = rot.col(2) * (thrust * inv_mass_) - lin_drag_over_mass_.cwiseProduct(v_air);
     acc[2] += gravity_signed_;
     for (int i = 0; i < 3; ++i) acc[i] += disturbance[i] * translational_disturbance_gain_;
 
     // Torques: the mixer's (l u2, l u3, c u4), the paper's rotational drag, the rotors'.
-    Vec3 tau = torque_map_ * squares - rot_drag_.cwiseProduct(omega);
+    tau -= rot_drag_.cwiseProduct(omega);
     if (gyroscopic_) {
       const double h = rotor_inertia_ * mixer_.SignedSpeedSum(speeds);  // J_r Omega
       tau[0] -= q * h;
@@ -199,6 +210,7 @@ class RigidBodyModel {
   Vec3 lin_drag_over_mass_ = Vec3::Zero();
   Vec4 thrust_row_ = Vec4::Zero();          ///< T = thrust_row . w^2
   Eigen::Matrix<double, 3, 4> torque_map_;  ///< diag(l, l, c) rows 2-4 of M
+  Vec3 torque_map_scale_ = Vec3::Zero();     ///< (l, l, c): torques of (u2, u3, u4)
   Vec3 rot_drag_ = Vec3::Zero();            ///< r_4 l, r_5 l, r_6 (or r_6 l)
   Mat3 inertia_ = Mat3::Identity(), inverse_inertia_ = Mat3::Identity();
   double translational_disturbance_gain_ = 1.0;  ///< 1, or 1/m (docs/model.md §10)

@@ -23,7 +23,9 @@ struct RotorConfig {
   double time_constant = 0.05;  ///< tau [s], first-order lag of each rotor speed; finite, > 0
   double speed_min = 0.0;       ///< [rad/s], finite, >= 0
   double speed_max = std::numeric_limits<double>::infinity();  ///< [rad/s], > speed_min (inf: none)
-  bool gyroscopic = false;  ///< the rotors' gyroscopic torque -omega x (J_r Omega e3) on the body
+  /// The rotors' gyroscopic torque -omega x (J_r Omega e3) on the body: on by default, as the
+  /// paper's model always has it (its controllers cancel it through the nominal model).
+  bool gyroscopic = true;
 
   /// Every field at its default (the paper plant accepts only this).
   bool is_default() const;

@@ -15,8 +15,8 @@ struct InitialCondition {
   Vec3 velocity = Vec3::Zero();     ///< v_W [m/s]
   Vec3 euler = Vec3::Zero();        ///< (phi, theta, psi) [rad]
   Vec3 euler_rates = Vec3::Zero();  ///< (phi', theta', psi') [rad/s] (docs/model.md §1)
-  std::optional<Vec3> body_rates;
-  std::optional<Vec4> rotor_speeds;
+  std::optional<Vec3> body_rates;    ///< rigid body: (p, q, r) [rad/s]; unset: from euler_rates
+  std::optional<Vec4> rotor_speeds;  ///< rigid body: w1..w4 [rad/s]; unset: the hover speeds
 };
 
 /// The same quantities as measured at one instant, with the sines and cosines of the Euler

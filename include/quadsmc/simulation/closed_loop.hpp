@@ -11,6 +11,7 @@
 /// right-hand side needs itself.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -19,8 +20,10 @@
 
 #include "quadsmc/control/desired_attitude.hpp"
 #include "quadsmc/disturbance/disturbance.hpp"
+#include "quadsmc/environment/wind.hpp"
 #include "quadsmc/integration/explicit_rk.hpp"
 #include "quadsmc/metrics/metrics.hpp"
+#include "quadsmc/sensors/sensor_model.hpp"
 #include "quadsmc/simulation/concepts.hpp"
 #include "quadsmc/simulation/simulation_config.hpp"
 
@@ -44,13 +47,26 @@ class ClosedLoop {
         plant_(std::move(plant)),
         controller_(std::move(controller)),
         disturbance_(cfg_.disturbance),
+        wind_(cfg_.wind, cfg_.step),
+        sensors_(cfg_.sensors, cfg_.control_period),
+        wind_on_(wind_.enabled()),
+        sensors_on_(cfg_.sensors.enabled()),
         name_(std::move(name)) {}
 
-  /// The columns of this pair's log (one shared instance).
-  static const std::shared_ptr<const LogLayout>& Layout() {
-    static const std::shared_ptr<const LogLayout> layout =
-        std::make_shared<const LogLayout>(Controller::kLogColumns, Plant::kLogColumns);
-    return layout;
+  /// The columns of this pair's log with the given optional blocks (one shared instance each).
+  static const std::shared_ptr<const LogLayout>& Layout(LogExtras extras) {
+    static const std::array<std::shared_ptr<const LogLayout>, 4> layouts = [] {
+      std::array<std::shared_ptr<const LogLayout>, 4> l;
+      for (int i = 0; i < 4; ++i)
+        l[i] = std::make_shared<const LogLayout>(Controller::kLogColumns, Plant::kLogColumns,
+                                                 LogExtras{(i & 1) != 0, (i & 2) != 0});
+      return l;
+    }();
+    return layouts[(extras.wind ? 1 : 0) + (extras.sensed ? 2 : 0)];
+  }
+  /// The columns of this experiment's log.
+  const std::shared_ptr<const LogLayout>& Layout() const {
+    return Layout(LogExtras{wind_on_, sensors_on_});
   }
 
   /// Back to t = 0 at `initial`: the controller reset, the log and metrics allocated for the
@@ -65,6 +81,9 @@ class ClosedLoop {
     metrics_.emplace(cfg_.EffectiveMetricWindows(), cfg_.metrics, cfg_.EffectiveStepSpec(),
                      cfg_.step, cfg_.duration, cfg_.StepCount() + 1);
     divergence_ = {};
+    wind_.Reset();
+    sensors_.Reset();
+    saturated_steps_ = {};
     k_ = 0;
     n_ = cfg_.StepCount();
     hold_ = cfg_.StepsPerControlPeriod();
@@ -97,6 +116,12 @@ class ClosedLoop {
   RunResult Finish() {
     if (!finished()) Run();
     result_.metrics = metrics_->Finish();
+    if constexpr (HasRotorSaturation<Plant>) {
+      const double n = static_cast<double>(k_ + 1);  // major steps recorded, t_0 included
+      result_.metrics.rotor_saturation.resize(4);
+      for (int i = 0; i < 4; ++i)
+        result_.metrics.rotor_saturation[i] = static_cast<double>(saturated_steps_[i]) / n;
+    }
     if (result_.status == RunStatus::kDiverged) result_.detail = DescribeDivergence(divergence_);
     prepared_ = false;
     return std::move(result_);
@@ -113,7 +138,10 @@ class ClosedLoop {
                ? x_
                : State(xa_.template head<Plant::kStateSize>());
   }
-  VehicleMeasurement measurement() const { return m_; }  ///< what the controller saw last
+  /// The true measurement of the state at time() (what the metrics see).
+  VehicleMeasurement measurement() const { return m_; }
+  /// What the controller saw at its last sample (the true measurement without sensor effects).
+  const VehicleMeasurement& sensed() const { return sensors_on_ ? sensed_ : m_; }
   const SimulationConfig& config() const { return cfg_; }
   const Plant& plant() const { return plant_; }
   const Controller& controller() const { return controller_; }
@@ -162,6 +190,18 @@ class ClosedLoop {
     for (int i = 0; i < 4; ++i) row.u[i] = out.u[i];
     plant_.LogTo(x, input, row);
     for (int i = 0; i < 6; ++i) row.disturbance[i] = d_[i];
+    if (wind_on_)
+      for (int i = 0; i < 3; ++i) row.wind[i] = input.wind[i];
+    if (sensors_on_) {
+      for (int i = 0; i < 3; ++i) {
+        row.sensed[i] = sensed_.position[i];
+        row.sensed[3 + i] = sensed_.euler[i];
+        row.sensed[6 + i] = sensed_.velocity[i];
+        row.sensed[9 + i] = sensed_.euler_rates[i];
+      }
+    }
+    if constexpr (HasRotorSaturation<Plant>)
+      for (int i = 0; i < 4; ++i) saturated_steps_[i] += input.saturated[i] ? 1 : 0;
     metrics_->Add(row);
     if (log_countdown_ == 0) {
       if (cfg_.keep_log) result_.log.push_back(row);  // capacity reserved by Reset
@@ -173,14 +213,23 @@ class ClosedLoop {
     if (k_ == n_) finished_ = true;
   }
 
-  /// Major step k of the sampled timing; m_ is the measurement of x_k.
+  /// The wind at t_k, held over the step from t_k (the wind field advances once per major step).
+  [[gnu::always_inline]] void AdvanceWind() {
+    if (wind_on_) wind_now_ = wind_.Next();
+  }
+
+  /// Major step k of the sampled timing; m_ is the measurement of x_k. The controller sees it
+  /// through the sensor model; the metrics and the log's common columns see the truth.
   [[gnu::always_inline]] void SampledMajorStep(double t) {
     const ReferenceSample ref = SampleReference(cfg_.reference, t);
+    AdvanceWind();
     if (control_countdown_ == 0) {
-      controller_.SampledStep(t, cfg_.control_period, m_, ref, out_);
+      if (sensors_on_) sensed_ = sensors_.Sense(m_);
+      controller_.SampledStep(t, cfg_.control_period, sensors_on_ ? sensed_ : m_, ref, out_);
       input_ = plant_.PrepareInput(out_.u);
       control_countdown_ = hold_;
     }
+    input_.wind = wind_now_;
     --control_countdown_;
     RecordMajorStep(t, m_, ref, out_, input_, x_);
   }
@@ -215,8 +264,10 @@ class ClosedLoop {
     const State xk = xa_.template head<Plant::kStateSize>();
     m_ = plant_.Measure(xk);
     const ReferenceSample ref = SampleReference(cfg_.reference, t);
+    AdvanceWind();
     controller_.Evaluate(t, m_, ref, xa_.template tail<kIntegralStates>(), out_);
     input_ = plant_.PrepareInput(out_.u);
+    input_.wind = wind_now_;
     RecordMajorStep(t, m_, ref, out_, input_, xk);
   }
 
@@ -237,6 +288,7 @@ class ClosedLoop {
         const ReferenceSample ref = SampleReference(cfg_.reference, t);
         controller_.Evaluate(t, m, ref, xs.template tail<kIntegralStates>(), stage_);
         stage_input_ = plant_.PrepareInput(stage_.u);
+        stage_input_.wind = wind_now_;
         plant_.Derivative(xp, m, stage_input_, disturbance_.Evaluate(t), xd);
         Stack(xd, stage_.integral_rate, xdot);
       }
@@ -277,6 +329,9 @@ class ClosedLoop {
   Plant plant_;
   Controller controller_;
   DisturbanceEvaluator disturbance_;
+  WindField wind_;
+  SensorModel sensors_;
+  bool wind_on_, sensors_on_;  // sensors only in sampled timing (SimulationConfig::Validate)
   std::string name_;
 
   // The flight so far.
@@ -291,6 +346,9 @@ class ClosedLoop {
   Output stage_{};                    // an intermediate stage's output (continuous)
   Input stage_input_{};
   Vec6 d_ = Vec6::Zero();  // d(t_k)
+  Vec3 wind_now_ = Vec3::Zero();  // the wind at t_k
+  VehicleMeasurement sensed_;     // what the controller saw at its last sample
+  std::array<std::size_t, 4> saturated_steps_{};  // recorded steps with each rotor clipped
   LogRow row_;
   std::size_t k_ = 0, n_ = 0, hold_ = 1;
   std::size_t control_countdown_ = 0;  // major steps until the next controller sample

@@ -19,7 +19,8 @@ namespace quadsmc {
 /// A plant: a const model (parameters and options fixed at construction) with a state type.
 ///  - `State`: a fixed-size Eigen column vector of kStateSize doubles; `Input`: what the
 ///    controller's u = (u1, u2, u3, u4) becomes once per control sample (PrepareInput), held
-///    over the integration steps until the next sample.
+///    over the integration steps until the next sample, with a member `Vec3 wind` (world-frame
+///    wind velocity) that the loop sets at every major step.
 ///  - `Measure(x)`: what the controller and the metrics see (VehicleMeasurement, its trig
 ///    consistent with its Euler angles). `Derivative(x, input, d, xdot)`: the right-hand side
 ///    with the disturbance d(t) (docs/model.md §10); `Derivative(x, Measure(x), input, d, xdot)`
@@ -42,10 +43,17 @@ concept PlantModel = requires(const P& plant, const typename P::State& x, typena
   { plant.StateFrom(initial) } -> std::same_as<typename P::State>;
   { plant.Measure(x) } -> std::same_as<VehicleMeasurement>;
   { plant.PrepareInput(u) } -> std::same_as<typename P::Input>;
+  { input.wind } -> std::convertible_to<const Vec3&>;
   plant.Derivative(x, input, d, xdot);
   plant.Derivative(x, m, input, d, xdot);
   { plant.Check(x, limits) } -> std::same_as<Divergence>;
   plant.LogTo(x, input, row);
+};
+
+/// A plant whose rotors can saturate: its Input says which rotor commands were clipped.
+template <class P>
+concept HasRotorSaturation = requires(const typename P::Input& input) {
+  { input.saturated[0] } -> std::convertible_to<bool>;
 };
 
 /// A plant with a hook after every integration step.

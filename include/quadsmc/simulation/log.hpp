@@ -35,24 +35,35 @@ struct LogRow {
   std::array<double, kMaxControllerLogColumns> controller{};  ///< the controller's own columns
   std::array<double, 6> disturbance{};              ///< d(t) as configured (docs/model.md §10)
   std::array<double, kMaxPlantLogColumns> plant{};  ///< the plant's own columns
+  std::array<double, 3> wind{};                     ///< wind velocity, world frame [m/s]
+  /// What the controller saw (sensor noise and delay): x y z phi theta psi vx vy vz p q r.
+  std::array<double, 12> sensed{};
 };
 
 static_assert(sizeof(LogRow) == sizeof(double) * (1 + 3 * 7 + 6 + 4 + 4 + 6 +
-                                                  kMaxControllerLogColumns + kMaxPlantLogColumns),
+                                                  kMaxControllerLogColumns + kMaxPlantLogColumns +
+                                                  3 + 12),
               "a LogRow is doubles only, without padding");
 
-/// The columns of a run's log: the common ones, then the controller's, the disturbance's and the
-/// plant's, in the order written to CSV (docs/outputs.md).
+/// The optional blocks of a log, written only where the experiment has them.
+struct LogExtras {
+  bool wind = false;    ///< wind_x, wind_y, wind_z
+  bool sensed = false;  ///< x_meas ... r_meas: the measurement the controller used
+};
+
+/// The columns of a run's log: the common ones, then the controller's, the disturbance's, the
+/// plant's and the optional blocks (LogExtras), in the order written to CSV (docs/outputs.md).
 class LogLayout {
  public:
   /// Throws std::invalid_argument when either list exceeds its room in a LogRow.
   LogLayout(std::span<const std::string_view> controller_columns,
-            std::span<const std::string_view> plant_columns);
+            std::span<const std::string_view> plant_columns, LogExtras extras = {});
 
   const std::vector<std::string>& names() const { return names_; }
   int size() const { return static_cast<int>(names_.size()); }
   int controller_columns() const { return controller_; }
   int plant_columns() const { return plant_; }
+  const LogExtras& extras() const { return extras_; }
   /// The index of a column by name, or -1.
   int IndexOf(std::string_view name) const;
 
@@ -62,6 +73,7 @@ class LogLayout {
  private:
   std::vector<std::string> names_;
   int controller_ = 0, plant_ = 0;
+  LogExtras extras_;
 };
 
 }  // namespace quadsmc

@@ -17,9 +17,11 @@
 #include <vector>
 
 #include "quadsmc/control/cascade_controller.hpp"
+#include "quadsmc/control/open_loop.hpp"
 #include "quadsmc/control/pid_cascade.hpp"
 #include "quadsmc/control/se3_controller.hpp"
 #include "quadsmc/model/euler_rate_model.hpp"
+#include "quadsmc/model/rigid_body_model.hpp"
 #include "quadsmc/simulation/concepts.hpp"
 #include "quadsmc/simulation/simulation_config.hpp"
 
@@ -29,9 +31,10 @@ template <class... T>
 struct TypeList {};
 
 /// Every plant model. The first is the default.
-using PlantModels = TypeList<EulerRateModel>;
+using PlantModels = TypeList<EulerRateModel, RigidBodyModel>;
 /// Every controller kind. The first is the default of a [[controllers]] table.
-using ControllerModels = TypeList<CascadeController, PidCascadeController, Se3Controller>;
+using ControllerModels =
+    TypeList<CascadeController, PidCascadeController, Se3Controller, OpenLoopController>;
 
 template <class... T>
 constexpr bool AllPlantModels(TypeList<T...>) {
@@ -97,6 +100,9 @@ inline void ValidateController(const AnyControllerConfig& config) {
 inline EulerRateModel MakePlant(std::type_identity<EulerRateModel>, const SimulationConfig& s) {
   return EulerRateModel(s.plant, s.model);
 }
+inline RigidBodyModel MakePlant(std::type_identity<RigidBodyModel>, const SimulationConfig& s) {
+  return RigidBodyModel(s.plant, s.model, s.rotors, s.aero);
+}
 
 /// How each controller is built from an experiment and its configuration.
 inline CascadeController MakeController(std::type_identity<CascadeController>,
@@ -114,6 +120,11 @@ inline Se3Controller MakeController(std::type_identity<Se3Controller>, const Sim
   return Se3Controller(c, s.nominal, s.model.yaw_input_coefficient);
 }
 
+inline OpenLoopController MakeController(std::type_identity<OpenLoopController>,
+                                         const SimulationConfig& s, const OpenLoopConfig& c) {
+  return OpenLoopController(c, s.nominal);
+}
+
 /// The named presets of each controller kind (`quadsmc list`, the conformance tests). Preset
 /// names are unique across kinds.
 inline std::vector<ControllerConfig> ControllerPresets(std::type_identity<CascadeController>) {
@@ -129,6 +140,10 @@ inline std::vector<PidConfig> ControllerPresets(std::type_identity<PidCascadeCon
 /// RotorPy's gains (docs/baselines.md §2).
 inline std::vector<Se3Config> ControllerPresets(std::type_identity<Se3Controller>) {
   return {Se3Config{}};
+}
+/// The hover thrust on every rotor: the bare plant (docs/realism.md).
+inline std::vector<OpenLoopConfig> ControllerPresets(std::type_identity<OpenLoopController>) {
+  return {OpenLoopConfig{}};
 }
 
 /// Every preset of every controller kind, in registry order (preset names are unique across
@@ -182,6 +197,13 @@ inline std::vector<KindInfo> ControllerKinds() { return detail::InfosOf(Controll
 template <class Fn>
 decltype(auto) WithPlantModel(std::string_view name, Fn&& fn) {
   return detail::WithKind("plant model", name, std::forward<Fn>(fn), PlantModels{});
+}
+
+/// Whether the named plant model reports rotor saturation (Metrics::rotor_saturation).
+inline bool PlantReportsRotorSaturation(std::string_view plant_model) {
+  return []<class... P>(TypeList<P...>, std::string_view name) {
+    return ((P::kName == name && HasRotorSaturation<P>) || ...);
+  }(PlantModels{}, plant_model);
 }
 
 }  // namespace quadsmc

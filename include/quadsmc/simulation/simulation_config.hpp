@@ -8,11 +8,14 @@
 #include <vector>
 
 #include "quadsmc/disturbance/disturbance.hpp"
+#include "quadsmc/environment/wind.hpp"
 #include "quadsmc/integration/explicit_rk.hpp"
 #include "quadsmc/metrics/metrics.hpp"
 #include "quadsmc/model/model_options.hpp"
+#include "quadsmc/model/rotor_config.hpp"
 #include "quadsmc/model/vehicle_measurement.hpp"
 #include "quadsmc/model/vehicle_parameters.hpp"
+#include "quadsmc/sensors/sensor_model.hpp"
 #include "quadsmc/simulation/divergence.hpp"
 #include "quadsmc/simulation/log.hpp"
 #include "quadsmc/trajectory/reference.hpp"
@@ -25,14 +28,19 @@ enum class ControllerTiming {
   kContinuous,  ///< evaluated at every integrator stage; integral states are ODE states
 };
 
-/// One experiment without its controller: plant, reference, disturbance, solver, timing.
+/// One experiment without its controller: plant, reference, disturbance, wind, sensors, solver,
+/// timing.
 struct SimulationConfig {
   std::string plant_model = "euler-rate";  ///< a name of the plant registry (registry.hpp)
   VehicleParameters plant = PaperTable1Parameters();    ///< the simulated vehicle
   VehicleParameters nominal = PaperTable1Parameters();  ///< what the controller assumes
   ModelOptions model = {};
+  RotorConfig rotors = {};  ///< rotor lag and limits (the rigid-body plant; docs/realism.md)
+  AeroConfig aero = {};     ///< drag beyond the paper's (the rigid-body plant)
   ReferenceSpec reference = PaperTrajectory{};
   DisturbanceSpec disturbance = PaperDisturbance();
+  WindConfig wind = {};        ///< acts through the drag on the air-relative velocity
+  SensorConfig sensors = {};   ///< what the controller sees (sampled timing only)
   InitialCondition initial = {};  ///< all zero (docs/model.md §11)
   IntegratorKind integrator = IntegratorKind::kOde3;
   double step = 0.005;     ///< h [s]
@@ -44,7 +52,9 @@ struct SimulationConfig {
   int log_every = 1;     ///< keep every k-th major step in the log
   MetricsConfig metrics = {};
 
-  /// Throws ValidationError: h, duration, Ts > 0; h divides duration and Ts; log_every >= 1...
+  /// Throws ValidationError: h, duration, Ts > 0; h divides duration and Ts; log_every >= 1;
+  /// rotor, aero and rigid-body initial settings only with a plant that has them; sensors only
+  /// in sampled timing...
   void Validate() const;
   std::size_t StepCount() const;    ///< duration / h
   std::size_t LogRowCount() const;  ///< rows a completed run logs

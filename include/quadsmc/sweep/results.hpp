@@ -24,6 +24,7 @@ namespace quadsmc::sweep {
 struct MetricLayout {
   std::vector<std::string> windows;  ///< window names, in the scenario's order
   bool z_step = false;
+  bool rotor_saturation = false;  ///< the plant reports rotor saturation (w1..w4)
   std::vector<std::string> names;
 
   /// The layout of a scenario's runs (its effective metric windows and step spec).
