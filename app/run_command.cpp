@@ -174,6 +174,14 @@ std::string ComparisonTable(const scenario::Scenario& s, const std::vector<RunRe
       rows.push_back(r);
     }
   }
+  if (!runs[0].result.metrics.rotor_saturation.empty()) {
+    Row r{"rotors  saturated (largest fraction)", {}};
+    for (const RunRecord& run : runs) {
+      const std::vector<double>& sat = run.result.metrics.rotor_saturation;
+      r.values.emplace_back(sat.empty() ? 0.0 : *std::max_element(sat.begin(), sat.end()));
+    }
+    rows.push_back(r);
+  }
   if (runs[0].result.metrics.z_step.applicable) {
     Row settle{"z step  settling time [s]", {}}, over{"z step  overshoot [%]", {}};
     for (const RunRecord& run : runs) {

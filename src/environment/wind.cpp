@@ -28,10 +28,6 @@ namespace {
 
 constexpr double kFeet = 0.3048;  // [m/ft]
 
-double NormalDraw(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
-  return NormalQuantile(OpenUnitFromBits(CounterBits(seed, stream, counter)));
-}
-
 /// f_n(x) = 1 - e^{-x} sum_{k=0}^{n} x^k / k! = e^{-x} sum_{k>n} x^k / k! for x >= 0, the
 /// regularised lower incomplete gamma P(n + 1, x). Below x = 2 the tail series is summed, since
 /// 1 - e^{-x}(...) loses all digits as x -> 0 (f_2 ~ x^3 / 6) and the Cholesky factor of Qd
@@ -161,14 +157,14 @@ Vec3 WindField::Next() {
 
   Vec3 wind = mean_;
   if (u_on_) {
-    const double eta = NormalDraw(seed_, stream_u_, k);
+    const double eta = NormalFromCounter(seed_, stream_u_, k);
     // Sample 0 is a draw of the stationary distribution N(0, 1): no warm-up transient.
     x_u_ = k == 0 ? eta : a_u_ * x_u_ + b_u_ * eta;
     wind += (parameters_.sigma[0] * x_u_) * u_dir_;
   }
   auto step = [&](SecondOrderAxis& axis) {
-    const Eigen::Vector2d eta(NormalDraw(seed_, axis.stream0, k),
-                              NormalDraw(seed_, axis.stream1, k));
+    const Eigen::Vector2d eta(NormalFromCounter(seed_, axis.stream0, k),
+                              NormalFromCounter(seed_, axis.stream1, k));
     if (k == 0) {
       // Cholesky factor of P = [[2, 1], [1, 1]].
       constexpr double kRootHalf = 0.70710678118654752440;

@@ -12,10 +12,6 @@
 namespace quadsmc {
 namespace {
 
-double NormalDraw(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
-  return NormalQuantile(OpenUnitFromBits(CounterBits(seed, stream, counter)));
-}
-
 // One stream per channel, named so that adding a channel never moves another's draws.
 constexpr const char* kChannelNames[] = {
     "sensors.position.x", "sensors.position.y", "sensors.position.z", "sensors.velocity.x",
@@ -62,7 +58,8 @@ VehicleMeasurement SensorModel::Noisy(const VehicleMeasurement& truth, std::uint
   // A zero-noise channel is left alone (adding 0 eta would turn -0 into +0).
   auto add = [&](Vec3& v, int first, double sd) {
     if (!(sd > 0)) return;
-    for (int i = 0; i < 3; ++i) v[i] += sd * NormalDraw(config_.seed, streams_[first + i], j);
+    for (int i = 0; i < 3; ++i)
+      v[i] += sd * NormalFromCounter(config_.seed, streams_[first + i], j);
   };
   add(m.position, 0, config_.position_noise);
   add(m.velocity, 3, config_.velocity_noise);
@@ -78,7 +75,7 @@ VehicleMeasurement SensorModel::Noisy(const VehicleMeasurement& truth, std::uint
   // The bias at sample j has j increments (0 at the first sample): variance walk^2 j Ts.
   if (bias_step_ > 0 && j > 0) {
     for (int i = 0; i < 3; ++i)
-      bias_[i] += bias_step_ * NormalDraw(config_.seed, streams_[kNoiseChannels + i], j);
+      bias_[i] += bias_step_ * NormalFromCounter(config_.seed, streams_[kNoiseChannels + i], j);
     m.euler_rates += bias_;
   }
   return m;

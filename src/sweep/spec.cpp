@@ -25,10 +25,10 @@ using scenario::ScenarioError;
 constexpr double kMinTruncatedMass = 1e-12;
 
 /// The scenario-file spelling of each DistributionKind, in the order of its values.
-constexpr std::array<std::string_view, 6> kDistributionNames = {
-    "uniform", "normal", "truncated_normal", "log_uniform", "choice", "relative"};
+constexpr std::array<std::string_view, 7> kDistributionNames = {
+    "uniform", "normal", "truncated_normal", "log_uniform", "choice", "relative", "seed"};
 static_assert(kDistributionNames.size() ==
-              static_cast<std::size_t>(DistributionKind::kRelative) + 1);
+              static_cast<std::size_t>(DistributionKind::kSeed) + 1);
 
 /// The detail of a message about a missing bound or parameter of a distribution.
 constexpr std::string_view kRequired = "required for this distribution";
@@ -170,7 +170,12 @@ ParameterSpec ReadParameter(Reader& r, const toml::table& effective) {
   const toml::node* key_node = r.table().get("key");
   p.kind = ReadKind(r);
   const toml::node* target = FindKey(effective, p.key);
-  const bool numeric_kind = p.kind != DistributionKind::kChoice;
+  const bool numeric_kind = p.kind != DistributionKind::kChoice && p.kind != DistributionKind::kSeed;
+  if (p.kind == DistributionKind::kSeed && (target == nullptr || !target->is_integer())) {
+    if (target == nullptr) TryValue(effective, r, p.key, "0");
+    r.FailAt(key_node, "key", "a key whose value is an integer (distribution = \"seed\")",
+             target == nullptr ? "" : p.key + " holds " + r.Text(*target));
+  }
   if (numeric_kind) {
     if (target == nullptr) {
       // Not in the effective scenario: let the scenario library say why (unknown key, with
@@ -237,6 +242,9 @@ ParameterSpec ReadParameter(Reader& r, const toml::table& effective) {
       for (const std::string& v : p.values) TryValue(effective, r, p.key, v);
       break;
     }
+    case DistributionKind::kSeed:
+      TryValue(effective, r, p.key, "0");
+      break;
   }
   for (const double v : tries) TryValue(effective, r, p.key, TomlFloatText(v));
   r.Finish();
@@ -277,6 +285,7 @@ double DrawValue(const ParameterSpec& p, double u_closed, double u_open) {
     case DistributionKind::kRelative:
       return p.nominal * (1.0 + p.percent / 100.0 * (2.0 * u_closed - 1.0));
     case DistributionKind::kChoice:
+    case DistributionKind::kSeed:
       break;
   }
   return 0.0;
@@ -335,6 +344,8 @@ std::string SweepSpec::ToToml() const {
       case DistributionKind::kChoice:
         os << "values = " << list(p.values) << "\n";
         break;
+      case DistributionKind::kSeed:
+        break;
     }
   }
   for (const GridAxis& g : grid)
@@ -354,6 +365,11 @@ std::vector<Assignment> DrawSample(const SweepSpec& spec, std::uint64_t index) {
       const std::size_t i =
           std::min(n - 1, static_cast<std::size_t>(UnitFromBits(bits) * static_cast<double>(n)));
       out.push_back({p.key, p.values[i], p.cells[i]});
+      continue;
+    }
+    if (p.kind == DistributionKind::kSeed) {  // 63 bits: every value a TOML integer holds
+      const std::string v = std::to_string(bits >> 1);
+      out.push_back({p.key, v, v});
       continue;
     }
     const double v = DrawValue(p, UnitFromBits(bits), OpenUnitFromBits(bits));

@@ -272,6 +272,8 @@ std::string SummaryJson(const SweepSummary& s, const SweepSpec& spec) {
       case DistributionKind::kRelative:
         o += ", \"percent\": " + JsonNumber(p.percent) + ", \"nominal\": " + JsonNumber(p.nominal);
         break;
+      case DistributionKind::kSeed:
+        break;
       case DistributionKind::kChoice: {
         o += ", \"values\": [";
         for (std::size_t k = 0; k < p.values.size(); ++k) o += (k ? ", " : "") + p.values[k];

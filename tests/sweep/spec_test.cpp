@@ -169,3 +169,49 @@ TEST(SweepSpec, TheHashChangesWithTheScenarioAndTheSpecButNotTheFileName) {
 
 }  // namespace
 }  // namespace quadsmc::sweep
+
+namespace quadsmc::sweep {
+namespace {
+
+// The small sweep with sensor noise on and its seed drawn per sample.
+std::string WithDrawnSensorSeed(const std::string& key) {
+  return test::ReadBytes(test::DataFile("small.toml")) +
+         "\n[[sweep.vary]]\nkey = \"" + key + "\"\ndistribution = \"seed\"\n" +
+         "\n[sensors]\nposition_noise = 0.01\n";
+}
+
+TEST(SweepSpec, ASeedDistributionDrawsAFreshIntegerPerSample) {
+  const SweepPlan plan = PlanSweep(WithDrawnSensorSeed("sensors.seed"), "small.toml", {});
+  std::vector<std::string> seeds;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    const std::vector<Assignment> a = DrawSample(plan.spec, k);
+    const auto it = std::find_if(a.begin(), a.end(),
+                                 [](const Assignment& x) { return x.key == "sensors.seed"; });
+    ASSERT_NE(it, a.end());
+    // A decimal integer in [0, 2^63 - 1]: what a TOML integer holds.
+    const std::string& v = it->toml_text;
+    ASSERT_FALSE(v.empty());
+    EXPECT_TRUE(std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; })) << v;
+    EXPECT_LE(std::stoull(v), 0x7FFFFFFFFFFFFFFFULL);
+    // The same sample draws the same seed again.
+    const std::vector<Assignment> again = DrawSample(plan.spec, k);
+    EXPECT_TRUE(std::any_of(again.begin(), again.end(), [&](const Assignment& x) {
+      return x.key == "sensors.seed" && x.toml_text == v;
+    }));
+    seeds.push_back(v);
+  }
+  std::sort(seeds.begin(), seeds.end());
+  EXPECT_EQ(std::unique(seeds.begin(), seeds.end()), seeds.end()) << "two samples share a seed";
+}
+
+TEST(SweepSpec, ASeedDistributionNeedsAnIntegerKey) {
+  try {
+    (void)PlanSweep(WithDrawnSensorSeed("sensors.position_noise"), "small.toml", {});
+    FAIL() << "a float key accepted a seed draw";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("an integer"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace quadsmc::sweep

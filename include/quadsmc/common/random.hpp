@@ -50,6 +50,11 @@ constexpr double OpenUnitFromBits(std::uint64_t bits) {
 /// The standard normal quantile Phi^-1(p) for p in (0, 1): Wichura's algorithm AS 241
 /// (PPND16, relative accuracy about 1e-16). Returns -inf / +inf at p = 0 / 1, nan outside.
 double NormalQuantile(double p);
+/// A standard normal draw that is a pure function of (seed, stream, counter): the quantile of
+/// the counter-th open-unit number of the stream (sensor noise, turbulence).
+inline double NormalFromCounter(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
+  return NormalQuantile(OpenUnitFromBits(CounterBits(seed, stream, counter)));
+}
 /// The same quantile taken from the upper tail: x with Q(x) = 1 - Phi(x) = q, accurate for tiny q.
 double NormalUpperQuantile(double q);
 /// Phi(x) = 0.5 erfc(-x / sqrt 2).

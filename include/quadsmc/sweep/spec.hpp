@@ -28,6 +28,7 @@ enum class DistributionKind {
   kLogUniform,       ///< exp(uniform in [ln min, ln max)), 0 < min < max
   kChoice,           ///< one of `values`, each equally likely
   kRelative,         ///< nominal (1 + f), f uniform in [-percent/100, +percent/100)
+  kSeed,             ///< a fresh 63-bit integer per sample, for an integer key (a seed)
 };
 
 /// The scenario-file spelling of a distribution ("truncated_normal").
