@@ -55,12 +55,21 @@ struct Variant {
   }
 };
 
+// Every integrator in both timings. The sanitizer build (no NDEBUG: Debug + ASan/UBSan, tens of
+// times slower) flies two of them, one per timing and each with a different tableau: what it
+// checks, memory and undefined behaviour, does not depend on the tableau's coefficients, and the
+// Release build flies all six.
 std::vector<Variant> Variants() {
+#ifdef NDEBUG
   std::vector<Variant> v;
   for (IntegratorKind i : {IntegratorKind::kEuler, IntegratorKind::kOde3, IntegratorKind::kRk4})
     for (ControllerTiming t : {ControllerTiming::kSampled, ControllerTiming::kContinuous})
       v.push_back({i, t});
   return v;
+#else
+  return {{IntegratorKind::kOde3, ControllerTiming::kSampled},
+          {IntegratorKind::kRk4, ControllerTiming::kContinuous}};
+#endif
 }
 
 /// Hover at (0, 0, 1) m, no disturbance, from `start`, for `duration` seconds.
@@ -155,19 +164,7 @@ TYPED_TEST(Conformance, AStepIsTrackedAndNothingBecomesNonFinite) {
   // below 1 cm and the attitude error below 0.01 rad. The slowest registered preset sets the
   // horizon: CSMC's Table 2 gain on z, K = 0.1 m/s^2, reaches the surface from s(0) = -c * 1 m
   // = -2.5 m/s in |s(0)| / K = 25 s; on it, the error decays with the time constant 1/c = 0.4 s.
-  // The open-loop kind holds its thrust: it must stay at rest on the ground instead (below).
-  if constexpr (!TracksReference<typename TypeParam::Controller>()) {
-    for (const Variant& v : Variants())
-      for (const auto& c : TestFixture::Presets()) {
-        const RunResult r =
-            TestFixture::Fly(HoverExperiment(v, TypeParam::Plant::kName, Vec3::Zero(), 40.0), c);
-        ASSERT_TRUE(r.completed()) << v.Name() << " " << c.name << ": " << r.Describe();
-        EXPECT_TRUE(AllFinite(r)) << v.Name() << " " << c.name;
-        for (const LogRow& row : r.log)
-          for (int i = 0; i < 3; ++i) ASSERT_LT(std::abs(row.position[i]), 1e-9) << v.Name();
-      }
-    return;
-  }
+  // The open-loop kind holds its thrust: it must stay at rest at the start instead.
   for (const Variant& v : Variants())
     for (const auto& c : TestFixture::Presets()) {
       const RunResult r =
@@ -175,6 +172,10 @@ TYPED_TEST(Conformance, AStepIsTrackedAndNothingBecomesNonFinite) {
       ASSERT_TRUE(r.completed()) << v.Name() << " " << c.name << ": " << r.Describe();
       EXPECT_TRUE(AllFinite(r)) << v.Name() << " " << c.name;
       for (const LogRow& row : r.log) {
+        if constexpr (!TracksReference<typename TypeParam::Controller>()) {
+          for (double p : row.position) ASSERT_LT(std::abs(p), 1e-9) << v.Name() << " " << c.name;
+          continue;
+        }
         if (row.t < 35.0) continue;
         for (double e : row.error)
           ASSERT_LT(std::abs(e), 1e-2) << v.Name() << " " << c.name << " t " << row.t;
