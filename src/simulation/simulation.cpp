@@ -84,6 +84,13 @@ void SimulationConfig::Validate() const {
                                   std::pair{"inertia_yz", plant.inertia_yz}})
       if (v != 0.0) throw ValidationError(std::string("plant.") + name, FormatDouble(v), "0 " + needs);
   }
+  // An explicit step follows a lag faster than itself only unstably (h / tau beyond the
+  // tableau's stability interval, about 2 to 2.8): such a lag is refused, not flown to nan.
+  if (plant_model != EulerRateModel::kName && rotors.dynamics == RotorDynamics::kFirstOrder &&
+      rotors.time_constant < step)
+    throw ValidationError("rotors.time_constant", FormatDouble(rotors.time_constant),
+                          ">= simulation.step (" + FormatDouble(step) +
+                              ") for the integrator to follow the motor lag");
   if (sensors.enabled() && timing != ControllerTiming::kSampled)
     throw ValidationError("sensors", "noise or delay with simulation.timing = \"continuous\"",
                           "sensor effects only in sampled timing (a sensor samples at the "

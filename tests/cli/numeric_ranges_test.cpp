@@ -89,13 +89,10 @@ toml::table Base(const char* file, const std::vector<std::string>& fly = {}) {
 
 // Each numeric key of `file`'s effective scenario whose path starts with one of `prefixes`, in
 // turn at +-1e300, +-1e-300 and 0, flying the `controllers` controllers of `fly` (all if empty);
-// then the more than `min_edges` closed ends of their ranges. An assignment in `known` that
-// flies non-finite is a known defect: the others are still checked, and the test is then marked
-// skipped naming it (it passes again once the defect is fixed).
+// then the more than `min_edges` closed ends of their ranges.
 void CheckEveryNumericKey(const char* file, std::size_t controllers,
                           const std::vector<std::string>& prefixes, std::size_t min_keys,
-                          std::size_t min_edges = 100, const std::vector<std::string>& fly = {},
-                          const std::set<std::string>& known = {}) {
+                          std::size_t min_edges = 100, const std::vector<std::string>& fly = {}) {
   const toml::table base = Base(file, fly);
   {
     const sc::Scenario s = sc::ScenarioFromTable(base, "base");
@@ -115,7 +112,6 @@ void CheckEveryNumericKey(const char* file, std::size_t controllers,
   ASSERT_GT(keys.size(), min_keys) << "the walk found too few keys";
 
   int rejected = 0, flown = 0;
-  std::string known_hits;
   std::set<std::string> edges;  // "key=end" for the closed ends of the ranges the messages state
   for (const std::string& key : keys) {
     for (const char* value : {"1e300", "-1e300", "1e-300", "-1e-300", "0"}) {
@@ -137,12 +133,7 @@ void CheckEveryNumericKey(const char* file, std::size_t controllers,
         continue;
       }
       ++flown;
-      const std::string bad = NonFiniteFlight(s, key);
-      if (known.count(assignment) != 0) {
-        if (!bad.empty()) known_hits += " --set " + assignment + " (" + bad + ");";
-        continue;
-      }
-      EXPECT_EQ(bad, "") << "--set " << assignment << " is accepted";
+      EXPECT_EQ(NonFiniteFlight(s, key), "") << "--set " << assignment << " is accepted";
     }
   }
   // Both outcomes occur: the property tests the ranges, not only the loader's rejections.
@@ -167,7 +158,6 @@ void CheckEveryNumericKey(const char* file, std::size_t controllers,
         ADD_FAILURE() << "--set " << assignment << " is an end of its range, but: " << e.what();
     }
   }
-  if (!known_hits.empty()) GTEST_SKIP() << "known:" << known_hits;
 }
 
 TEST(NumericRanges, EveryNumericKeyAtAnExtremeIsRejectedOrFliesFinite) {
@@ -185,10 +175,7 @@ TEST(NumericRanges, EveryBaselineKeyAtAnExtremeIsRejectedOrFliesFinite) {
 // the PID baseline.
 TEST(NumericRanges, EveryRealismKeyAtAnExtremeIsRejectedOrFliesFinite) {
   CheckEveryNumericKey("scenarios/crazyflie-realistic.toml", 2,
-                       {"rotors.", "aero.", "sensors.", "wind."}, 18, 25, {"asosmc", "pid"},
-                       // rotors.time_constant's range (0, 10] admits lags far below the step,
-                       // where the explicit integration of the rotor lag overflows.
-                       {"rotors.time_constant=1e-300"});
+                       {"rotors.", "aero.", "sensors.", "wind."}, 18, 25, {"asosmc", "pid"});
 }
 
 }  // namespace
