@@ -7,6 +7,7 @@
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/model/euler_rate_coefficients.hpp"
 #include "quadsmc/model/mixer.hpp"
+#include "quadsmc/model/rigid_body_model.hpp"
 #include "quadsmc/scenario/names.hpp"
 
 namespace quadsmc::cli {
@@ -178,6 +179,39 @@ void Controller(std::ostream& o, const ControllerConfig& c, const VehicleParamet
 
 std::string V3(const Vec3& v) { return "(" + F(v[0]) + ", " + F(v[1]) + ", " + F(v[2]) + ")"; }
 
+void RigidBodyPlant(std::ostream& o, const SimulationConfig& sim) {
+  const VehicleParameters& p = sim.plant;
+  const RotorConfig& rot = sim.rotors;
+  const AeroConfig& aero = sim.aero;
+  const Mat3 j = p.InertiaMatrix();
+  o << "## Plant (docs/realism.md §1-3, rigid-body model)\n\n"
+    << "State X = [p v q omega w], 17 states: world position and velocity (z up), the body-to-"
+       "world unit quaternion (renormalised after every step), body rates, rotor speeds. "
+       "Plant parameters: m = "
+    << F(p.mass) << " kg, l = " << F(p.arm_length) << " m, J = [" << V3(j.row(0).transpose())
+    << ", " << V3(j.row(1).transpose()) << ", " << V3(j.row(2).transpose())
+    << "] kg m^2, J_r = " << F(p.rotor_inertia) << " kg m^2, g = " << F(p.gravity)
+    << " m/s^2, drag r = (" << F(p.drag[0]) << ", " << F(p.drag[1]) << ", " << F(p.drag[2])
+    << ", " << F(p.drag[3]) << ", " << F(p.drag[4]) << ", " << F(p.drag[5]) << "), b = "
+    << F(p.thrust_coefficient) << " N s^2, a = " << F(p.torque_coefficient) << " N m s^2.\n\n"
+    << "```\n"
+    << "p'       = v\n"
+    << "m v'     = R (0, 0, T) - diag(r1, r2, r3) v_air - R diag" << V3(aero.body_drag)
+    << " R^T v_air + R sum F_i + m g_signed e_z + d_F,  v_air = v - wind\n"
+    << "q'       = 1/2 q (x) (0, omega)\n"
+    << "J omega' = (l u2, l u3, c u4) - (r4 l p, r5 l q, r6 r) - omega x J omega"
+    << (rot.gyroscopic ? " - omega x (0, 0, J_r Omega)" : "") << " + sum r_i x F_i + d_tau\n"
+    << "(T, u2, u3, u4) = M w^2 of the actual speeds;  F_i = -w_i diag(" << F(aero.rotor_drag_xy)
+    << ", " << F(aero.rotor_drag_xy) << ", " << F(aero.rotor_drag_z)
+    << ") (R^T v_air + omega x r_i)\n"
+    << "w_cmd = clip(sqrt(M^-1 u), " << F(rot.speed_min) << ", "
+    << (std::isfinite(rot.speed_max) ? F(rot.speed_max) : std::string("inf")) << ") rad/s;  "
+    << (rot.dynamics == RotorDynamics::kFirstOrder
+            ? "w' = (w_cmd - w) / " + F(rot.time_constant) + " s"
+            : std::string("w = w_cmd (ideal)"))
+    << "\n```\n\nThe controllers see Z-Y-X Euler angles of R and their rates W(eta)^-1 omega.\n\n";
+}
+
 void Controller(std::ostream& o, const PidConfig& c, const VehicleParameters& n,
                 const ModelOptions& model) {
   o << "### Controller `" << c.name << "` (kind pid, the PX4 cascade, docs/baselines.md §1)\n\n"
@@ -235,7 +269,27 @@ void WriteEquations(const scenario::Scenario& s, std::ostream& o) {
        "cited). "
        "Numbers are the values in force; derived coefficients are rounded to 9 digits.\n\n";
   Conventions(o);
-  Plant(o, sim);
+  if (sim.plant_model == RigidBodyModel::kName)
+    RigidBodyPlant(o, sim);
+  else
+    Plant(o, sim);
+  if (sim.wind.model != WindModel::kNone) {
+    const DrydenParameters d = WindField(sim.wind, sim.step).parameters();
+    o << "## Wind (docs/realism.md §4): " << sc::EnumName(sim.wind.model) << "\n\n"
+      << "mean " << V3(sim.wind.mean) << " m/s, held over each step h, through the drag on v_air";
+    if (sim.wind.model == WindModel::kDryden)
+      o << "; Dryden sigma (u, v, w) = " << V3(d.sigma) << " m/s, L = " << V3(d.length)
+        << " m, V = " << F(d.airspeed) << " m/s, seed " << sim.wind.seed;
+    o << ".\n\n";
+  }
+  if (sim.sensors.enabled()) {
+    const SensorConfig& c = sim.sensors;
+    o << "## Sensors (docs/realism.md §5)\n\n"
+      << "The controllers see the truth + N(0, sd^2): position " << F(c.position_noise)
+      << " m, velocity " << F(c.velocity_noise) << " m/s, attitude " << F(c.attitude_noise)
+      << " rad, rates " << F(c.rate_noise) << " rad/s; rate bias walk " << F(c.gyro_bias_walk)
+      << " rad/s/sqrt(s); delayed " << c.delay << " control periods; seed " << c.seed << ".\n\n";
+  }
   o << "## Reference (docs/model.md §11): kind " << ReferenceKindName(sim.reference) << "\n\n";
   if (const auto* p = std::get_if<PaperTrajectory>(&sim.reference)) {
     o << "x_d = " << F(p->amplitude) << " sin(" << F(p->angular_frequency)
