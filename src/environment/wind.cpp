@@ -82,9 +82,9 @@ void WindConfig::Validate(std::string_view prefix) const {
     if (!std::isfinite(airspeed) || !(airspeed > 0))
       throw ValidationError(p + "airspeed", FormatDouble(airspeed), "nan (|mean|) or > 0");
   } else if (model == WindModel::kDryden && !(mean.norm() > 0)) {
-    throw ValidationError(p + "airspeed", FormatDouble(airspeed),
-                          "> 0 when the mean wind is zero (dryden needs a frozen-turbulence "
-                          "speed)");
+    throw ValidationError(p + "airspeed", "(not given)",
+                          "given, > 0, when the mean wind is zero (dryden needs a "
+                          "frozen-turbulence speed)");
   }
 }
 

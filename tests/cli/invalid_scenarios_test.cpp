@@ -133,7 +133,7 @@ const std::vector<InvalidCase>& Cases() {
       {"dryden_without_airspeed",
        "[wind]\nmodel = \"dryden\"\n",
        {},
-       {"wind.airspeed = nan", "mean wind is zero"}},
+       {"wind.airspeed = (not given)", "mean wind is zero"}},
       {"sensor_delay_beyond_limit",
        "[sensors]\ndelay = 1001\n",
        {},
