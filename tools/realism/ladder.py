@@ -137,8 +137,13 @@ def main():
     if a.jobs < 1:
         fail(f"--jobs {a.jobs}: must be >= 1")
     base, rungs = load_rungs(a.rungs)
-    # The table stands for one set of runs: a stale rung folder from an earlier ladder goes.
-    if os.path.isdir(a.out):
+    # The table stands for one set of runs: a stale rung folder from an earlier ladder goes, but
+    # only from a ladder's own folder (one with a ladder.csv), never from anything else.
+    if os.path.lexists(a.out):
+        if not os.path.isdir(a.out) or (os.listdir(a.out) and
+                                        not os.path.isfile(os.path.join(a.out, "ladder.csv"))):
+            fail(f"--out {a.out}: exists and is not a ladder's folder (no ladder.csv): "
+                 "give another folder or remove it")
         shutil.rmtree(a.out)
     os.makedirs(a.out)
     with ThreadPoolExecutor(max_workers=a.jobs) as pool:
