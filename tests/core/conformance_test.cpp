@@ -88,12 +88,19 @@ SimulationConfig HoverExperiment(const Variant& v, std::string_view plant, const
 }
 
 /// The paper's experiment with the given solver, timing and plant model, for `duration` seconds.
+/// The sanitizer build flies the same events (the start, the z step, the disturbance onset and
+/// the seconds after it) 29 s sooner: the onset at 1 s instead of 30 s.
 SimulationConfig PaperExperiment(const Variant& v, std::string_view plant, double duration) {
   SimulationConfig cfg;
   cfg.plant_model = std::string(plant);
   cfg.duration = duration;
   cfg.integrator = v.integrator;
   cfg.timing = v.timing;
+#ifndef NDEBUG
+  constexpr double kSooner = 29.0;
+  cfg.disturbance = PaperDisturbance(false, 30.0 - kSooner);
+  cfg.duration = duration - kSooner;
+#endif
   return cfg;
 }
 
