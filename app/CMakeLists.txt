@@ -52,15 +52,26 @@ if(TARGET quadsmc_sweep)
   set(QUADSMC_HAVE_SWEEP 1)
 endif()
 
+# Gain tuning: `quadsmc tune` when src/tune is built.
+set(QUADSMC_HAVE_TUNE 0)
+if(TARGET quadsmc_tune)
+  list(APPEND quadsmc_cli_sources tune_command.cpp)
+  set(QUADSMC_HAVE_TUNE 1)
+endif()
+
 add_executable(quadsmc_cli ${quadsmc_cli_sources})
 set_target_properties(quadsmc_cli PROPERTIES OUTPUT_NAME quadsmc)
 add_dependencies(quadsmc_cli quadsmc_git_commit)
 target_include_directories(quadsmc_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(quadsmc_cli PRIVATE QUADSMC_HAVE_STABILITY=${QUADSMC_HAVE_STABILITY}
-                                               QUADSMC_HAVE_SWEEP=${QUADSMC_HAVE_SWEEP})
+                                               QUADSMC_HAVE_SWEEP=${QUADSMC_HAVE_SWEEP}
+                                               QUADSMC_HAVE_TUNE=${QUADSMC_HAVE_TUNE})
 if(QUADSMC_HAVE_SWEEP)
   target_link_libraries(quadsmc_cli PRIVATE quadsmc_sweep)
+endif()
+if(QUADSMC_HAVE_TUNE)
+  target_link_libraries(quadsmc_cli PRIVATE quadsmc_tune)
 endif()
 target_link_libraries(quadsmc_cli PRIVATE quadsmc::scenario CLI11::CLI11
                                           nlohmann_json::nlohmann_json)

@@ -21,6 +21,9 @@
 #if QUADSMC_HAVE_SWEEP
 #include "merge_command.hpp"
 #include "sweep_command.hpp"
+#if QUADSMC_HAVE_TUNE
+#include "tune_command.hpp"
+#endif
 #endif
 
 namespace {
@@ -170,6 +173,10 @@ int Main(int argc, char** argv, bool& json) {
   MergeCommandOptions merge_opts;
   CLI::App* merge_cmd = AddMergeCommand(app, merge_opts);
 #endif
+#if QUADSMC_HAVE_TUNE
+  TuneCommandOptions tune_opts;
+  CLI::App* tune_cmd = AddTuneCommand(app, tune_opts);
+#endif
 
   try {
     app.parse(argc, argv);
@@ -250,6 +257,13 @@ int Main(int argc, char** argv, bool& json) {
     merge_opts.quiet = quiet;
     merge_opts.json = json;
     return MergeCommand(merge_opts, std::cout, std::cerr);
+  }
+#endif
+#if QUADSMC_HAVE_TUNE
+  if (*tune_cmd) {
+    tune_opts.quiet = quiet;
+    tune_opts.json = json;
+    return TuneCommand(tune_opts, std::cout, std::cerr);
   }
 #endif
   return kExitUsage;

@@ -27,3 +27,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/CMakeLists.txt)
   add_subdirectory(sweep)
 endif()
+
+# Gain tuning: built on the sweep library.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tune/CMakeLists.txt)
+  add_subdirectory(tune)
+endif()

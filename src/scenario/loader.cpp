@@ -530,6 +530,10 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
     if (!sweep->is_table()) root.Fail(sweep, "sweep", ValueText(*sweep), "a table ([sweep])");
     s.has_sweep_table = true;
   }
+  // [tune] belongs to `quadsmc tune` (src/tune validates it); a single run ignores it.
+  if (const toml::node* tune = root.Get("tune")) {
+    if (!tune->is_table()) root.Fail(tune, "tune", ValueText(*tune), "a table ([tune])");
+  }
   ReadControllers(root, s);
   root.Finish();
 

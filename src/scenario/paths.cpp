@@ -1,4 +1,5 @@
 // Key paths into a scenario table and the `--set` overrides (docs/scenarios.md "Key paths").
+#include <algorithm>
 #include <charconv>
 
 #include "internal.hpp"
@@ -208,6 +209,19 @@ void ApplyOverride(toml::table& table, std::string_view path, std::string_view v
         }
         cur = next;
       } else if (toml::array* a = cur->as_array()) {
+        // A per-axis array the file (or the effective scenario) writes in full: an axis name is
+        // its index, as in a partial override ("beta.z" is "beta[2]").
+        const auto axis = std::find(kAxisNames.begin(), kAxisNames.end(), *key);
+        if (axis != kAxisNames.end() && a->size() == static_cast<std::size_t>(kNumAxes) &&
+            !a->get(0)->is_table()) {
+          const auto i = static_cast<std::size_t>(axis - kAxisNames.begin());
+          if (last) {
+            detail::Assign(*a, i, std::move(value));
+            return;
+          }
+          cur = a->get(i);
+          continue;
+        }
         toml::node* next = detail::FindNamedElement(*a, *key);
         if (next == nullptr)
           throw fail("'" + here + "' has no element named '" + *key +

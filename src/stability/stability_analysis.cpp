@@ -134,7 +134,8 @@ FrozenPointReport AnalyzeFrozenPoint(const ControllerConfig& controller, Axis ax
   if (!r.gains.applicable) return r;
   r.lyapunov = AnalyzeFrozenGains(r.gains.gains, x0);
   r.robustness = CheckSuperTwistingRobustness(r.gains.gains, disturbance.lipschitz, options.delta1);
-  if (r.lyapunov.failure == CertificateFailure::kNonFiniteGains) return r;
+  if (r.lyapunov.failure == CertificateFailure::kNonFiniteGains || !options.simulate_reduced)
+    return r;
   // When certified, run long enough to see an entry at T(x0) dwell in the band (converging
   // later would contradict the bound), capped by options.reduced.horizon.
   const auto& ro = options.reduced;

@@ -42,58 +42,6 @@ Reader SweepReader(const toml::table& t, std::string path, std::string_view sour
   return Reader(t, std::move(path), source, scenario::detail::MessageForm::kSweep);
 }
 
-/// The node a scenario key path names in a fully explicit (effective) table, or nullptr.
-/// Same syntax as scenario::ApplyOverride: keys, [i] indices, array-of-table elements by name,
-/// axis names into six-element arrays.
-const toml::node* FindKey(const toml::table& root, std::string_view path) {
-  const toml::node* cur = &root;
-  std::size_t i = 0;
-  while (i < path.size() && cur != nullptr) {
-    std::size_t end = i;
-    while (end < path.size() && path[end] != '.' && path[end] != '[') ++end;
-    const std::string key(path.substr(i, end - i));
-    if (key.empty()) return nullptr;
-    if (const toml::table* t = cur->as_table()) {
-      cur = t->get(key);
-    } else if (const toml::array* a = cur->as_array()) {
-      const toml::node* next = nullptr;
-      for (const toml::node& e : *a) {
-        const toml::table* et = e.as_table();
-        if (et == nullptr) continue;
-        const toml::node* n = et->get("name");
-        if (n == nullptr) n = et->get("preset");
-        if (n != nullptr && n->is_string() && n->as_string()->get() == key) next = &e;
-      }
-      if (next == nullptr && a->size() == static_cast<std::size_t>(kNumAxes)) {
-        for (int ax = 0; ax < kNumAxes; ++ax)
-          if (key == kAxisNames[static_cast<std::size_t>(ax)])
-            next = a->get(static_cast<std::size_t>(ax));
-      }
-      cur = next;
-    } else {
-      return nullptr;
-    }
-    i = end;
-    while (cur != nullptr && i < path.size() && path[i] == '[') {
-      const std::size_t close = path.find(']', i);
-      if (close == std::string_view::npos) return nullptr;
-      std::size_t index = 0;
-      for (std::size_t k = i + 1; k < close; ++k) {
-        if (path[k] < '0' || path[k] > '9') return nullptr;
-        index = index * 10 + static_cast<std::size_t>(path[k] - '0');
-      }
-      const toml::array* a = cur->as_array();
-      cur = a != nullptr ? a->get(index) : nullptr;
-      i = close + 1;
-    }
-    if (i < path.size()) {
-      if (path[i] != '.') return nullptr;
-      ++i;
-    }
-  }
-  return cur;
-}
-
 /// Tries `key = toml_text` on a copy of the effective scenario; rethrows the scenario library's
 /// complaint as an error at the `key` of the entry `r` reads.
 void TryValue(const toml::table& effective, const Reader& r, const std::string& key,
@@ -169,7 +117,7 @@ ParameterSpec ReadParameter(Reader& r, const toml::table& effective) {
   p.key = r.RequiredString("key");
   const toml::node* key_node = r.table().get("key");
   p.kind = ReadKind(r);
-  const toml::node* target = FindKey(effective, p.key);
+  const toml::node* target = FindScenarioKey(effective, p.key);
   const bool numeric_kind = p.kind != DistributionKind::kChoice && p.kind != DistributionKind::kSeed;
   if (p.kind == DistributionKind::kSeed && (target == nullptr || !target->is_integer())) {
     if (target == nullptr) TryValue(effective, r, p.key, "0");
@@ -292,6 +240,58 @@ double DrawValue(const ParameterSpec& p, double u_closed, double u_open) {
 }
 
 }  // namespace
+
+/// The node a scenario key path names in a fully explicit (effective) table, or nullptr.
+/// Same syntax as scenario::ApplyOverride: keys, [i] indices, array-of-table elements by name,
+/// axis names into six-element arrays.
+const toml::node* FindScenarioKey(const toml::table& root, std::string_view path) {
+  const toml::node* cur = &root;
+  std::size_t i = 0;
+  while (i < path.size() && cur != nullptr) {
+    std::size_t end = i;
+    while (end < path.size() && path[end] != '.' && path[end] != '[') ++end;
+    const std::string key(path.substr(i, end - i));
+    if (key.empty()) return nullptr;
+    if (const toml::table* t = cur->as_table()) {
+      cur = t->get(key);
+    } else if (const toml::array* a = cur->as_array()) {
+      const toml::node* next = nullptr;
+      for (const toml::node& e : *a) {
+        const toml::table* et = e.as_table();
+        if (et == nullptr) continue;
+        const toml::node* n = et->get("name");
+        if (n == nullptr) n = et->get("preset");
+        if (n != nullptr && n->is_string() && n->as_string()->get() == key) next = &e;
+      }
+      if (next == nullptr && a->size() == static_cast<std::size_t>(kNumAxes)) {
+        for (int ax = 0; ax < kNumAxes; ++ax)
+          if (key == kAxisNames[static_cast<std::size_t>(ax)])
+            next = a->get(static_cast<std::size_t>(ax));
+      }
+      cur = next;
+    } else {
+      return nullptr;
+    }
+    i = end;
+    while (cur != nullptr && i < path.size() && path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      if (close == std::string_view::npos) return nullptr;
+      std::size_t index = 0;
+      for (std::size_t k = i + 1; k < close; ++k) {
+        if (path[k] < '0' || path[k] > '9') return nullptr;
+        index = index * 10 + static_cast<std::size_t>(path[k] - '0');
+      }
+      const toml::array* a = cur->as_array();
+      cur = a != nullptr ? a->get(index) : nullptr;
+      i = close + 1;
+    }
+    if (i < path.size()) {
+      if (path[i] != '.') return nullptr;
+      ++i;
+    }
+  }
+  return cur;
+}
 
 std::string_view DistributionName(DistributionKind kind) {
   return kDistributionNames[static_cast<std::size_t>(kind)];

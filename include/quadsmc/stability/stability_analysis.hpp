@@ -118,6 +118,10 @@ struct ControllerReport {
 struct StabilityOptions {
   ReducedSimulationOptions reduced = {};
   bool run_closed_loop = true;       ///< Simulate each controller and measure reaching times
+  /// Simulate the reduced systems at each frozen point. Without it only the algebraic results
+  /// (the Lyapunov certificate, T(x0), the robustness conditions) are computed: what a tuner's
+  /// constraint needs, in microseconds rather than seconds.
+  bool simulate_reduced = true;
   double reaching_tolerance = 1e-2;  ///< |s_i| band of the closed-loop reaching time [s-units]
   double delta1 = 0.0;               ///< Moreno-Osorio |rho1| <= delta1 |x1|^{1/2} (0: none)
   ReducedSystemForm reduced_form = ReducedSystemForm::kSpec;  ///< docs/model.md §13 item 28

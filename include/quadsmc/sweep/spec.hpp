@@ -82,6 +82,11 @@ struct Assignment {
 /// A pure function of (spec, index).
 std::vector<Assignment> DrawSample(const SweepSpec& spec, std::uint64_t index);
 
+/// The node a scenario key path names in a fully explicit (effective) table, or nullptr. Same
+/// syntax as scenario::ApplyOverride: keys, [i] indices, array-of-table elements by name, axis
+/// names into six-element arrays.
+const toml::node* FindScenarioKey(const toml::table& root, std::string_view path);
+
 /// Reads and validates a `[sweep]` table. `effective` is the scenario with every default filled
 /// in (so a relative perturbation finds its nominal value and a key path can be checked);
 /// `source` names the file for messages. Every drawn key is tried on a copy of `effective`

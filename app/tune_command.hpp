@@ -1,0 +1,30 @@
+#pragma once
+/// @file `quadsmc tune FILE [--threads N] [--out DIR] [--set key=value]`: tunes the gains that a
+/// scenario's [tune] table frees, every tuned controller with the same budget (docs/tuning.md).
+
+#include <CLI/CLI.hpp>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace quadsmc::cli {
+
+struct TuneCommandOptions {
+  std::string file;
+  std::optional<unsigned> threads;     ///< --threads; overrides tune.threads
+  std::string out_dir;                 ///< --out; "" = out/<scenario name>-tune
+  std::vector<std::string> overrides;  ///< --set key.path=value (tune.* keys included)
+  bool quiet = false;                  ///< the tool's --quiet
+  bool json = false;                   ///< the tool's --json: tune.json on stdout
+};
+
+/// Adds the `tune` subcommand to the tool, its options bound to `options`.
+CLI::App* AddTuneCommand(CLI::App& app, TuneCommandOptions& options);
+
+/// Runs (or resumes) the tuning, writes tuned.toml, tune.json and each controller's history.csv,
+/// prints the before/after table. Returns 0 when it finished, 2 for a scenario, tune or usage
+/// error (nothing written), 1 for an I/O error.
+int TuneCommand(const TuneCommandOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace quadsmc::cli
