@@ -638,10 +638,24 @@ TuneOutcome RunTune(const TunePlan& plan, const TuneOptions& options) {
   const auto start_time = std::chrono::steady_clock::now();
   PrepareFolder(plan, options.out);
   const unsigned threads = options.threads.value_or(plan.spec.threads);
+  const std::size_t count = plan.spec.controllers.size();
+  // Controllers are independent tunings: with several, each flies on its own thread (pagmo's
+  // CMA-ES asks for one point at a time, so this is where the cores go); with one, its batches
+  // (a swarm, a candidate's Monte Carlo samples) are spread over the threads. The test hook's
+  // stop point is counted in one order, so it runs them one after another.
+  const bool across = count > 1 && options.stop_after == 0;
   std::uint64_t stop_budget = options.stop_after;
-  TuneOutcome outcome;
-  for (std::size_t ci = 0; ci < plan.spec.controllers.size(); ++ci) {
-    ControllerTuning t;
+  std::mutex progress_mutex;
+  TuneOptions shared = options;
+  if (options.on_progress)
+    shared.on_progress = [&](const TuneProgress& p) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      options.on_progress(p);
+    };
+  std::vector<ControllerTuning> tunings(count);
+  std::vector<char> stopped(count, 0);
+  auto tune_one = [&](std::size_t ci) {
+    ControllerTuning& t = tunings[ci];
     t.controller = plan.spec.controllers[ci];
     t.gains = plan.spec.GainsOf(t.controller);
     const fs::path dir = options.out / t.controller;
@@ -658,8 +672,8 @@ TuneOutcome RunTune(const TunePlan& plan, const TuneOptions& options) {
     }
     HistoryWriter writer(history);
     if (replay.empty() && fs::file_size(history) == 0) writer.Append(HistoryHeader(t.gains) + "\n");
-    Ledger ledger(plan, t, std::move(replay), writer, threads, &stop_budget, options, ci,
-                  plan.spec.controllers.size());
+    Ledger ledger(plan, t, std::move(replay), writer, across ? 1 : threads, &stop_budget, shared,
+                  ci, count);
     OptimizerSetup setup;
     setup.algorithm = plan.spec.algorithm;
     setup.start = StartPoint(t.gains);
@@ -673,15 +687,27 @@ TuneOutcome RunTune(const TunePlan& plan, const TuneOptions& options) {
     } catch (const BudgetSpent&) {
       t.optimizer.stop = "budget";
     } catch (const StopRequested&) {
-      outcome.finished = false;
-      return outcome;
+      stopped[ci] = 1;
+      return;
     }
     if (t.history.size() < t.optimizer.requested) t.optimizer.requested = t.history.size();
     Tally(t);
     t.before = CompareOnScenario(plan, t, t.history.front().gains);
     t.after = CompareOnScenario(plan, t, t.history[t.best].gains);
-    outcome.controllers.push_back(std::move(t));
+  };
+  TuneOutcome outcome;
+  if (across) {
+    ParallelFor(count, threads, tune_one);
+  } else {
+    for (std::size_t ci = 0; ci < count; ++ci) {
+      tune_one(ci);
+      if (stopped[ci]) {
+        outcome.finished = false;
+        return outcome;
+      }
+    }
   }
+  outcome.controllers = std::move(tunings);
   outcome.tuned_toml = TunedToml(plan, outcome.controllers);
   scenario::WriteFileAtomically(options.out, "tuned.toml", outcome.tuned_toml);
   scenario::WriteFileAtomically(options.out, "tune.json", TuneJson(plan, outcome));

@@ -26,31 +26,10 @@ constexpr const char* kCli = QUADSMC_CLI;
 constexpr const char* kCli = nullptr;
 #endif
 
-/// Starts `quadsmc args...` with stdout and stderr sent to files; returns its pid.
 pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(o, STDOUT_FILENO);
-    ::dup2(e, STDERR_FILENO);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(kCli));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(kCli, argv.data());
-    ::_exit(127);
-  }
-  return pid;
+  return test::Spawn(kCli, args, out, err);
 }
-
-/// Waits for the process; returns its exit code, or 128 + signal when a signal ended it.
-int Wait(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return WEXITSTATUS(status);
-}
+using test::Wait;
 
 struct Result {
   int code;

@@ -1,12 +1,15 @@
 #pragma once
 // Shared helpers of the sweep tests: the test scenario, temporary folders, file bytes.
 
+#include <fcntl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace quadsmc::sweep::test {
 
@@ -24,6 +27,33 @@ inline std::string ReadBytes(const std::filesystem::path& p) {
 inline void WriteBytes(const std::filesystem::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
   out << text;
+}
+
+/// Starts `cli args...` with stdout and stderr sent to files; returns its pid.
+inline pid_t Spawn(const char* cli, const std::vector<std::string>& args,
+                   const std::filesystem::path& out, const std::filesystem::path& err) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(o, STDOUT_FILENO);
+    ::dup2(e, STDERR_FILENO);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(cli));
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(cli, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Waits for the process; returns its exit code, or 128 + signal when a signal ended it.
+inline int Wait(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WEXITSTATUS(status);
 }
 
 /// A test-name fragment from a description: "empty range" -> "empty_range".

@@ -93,7 +93,11 @@ TEST(Tuner, TheTunedCostIsNeverWorseThanTheStartAndTunedTomlFliesTheBestGains) {
 }
 
 TEST(Tuner, OneAndTwoThreadsWriteTheSameBytes) {
-  const TunePlan plan = Plan("samples = 0\n");
+  // Two controllers: with two threads they are tuned side by side.
+  const TunePlan plan = Plan(
+      "[[tune.gain]]\nkey = \"controllers.asosmc.gamma.roll\"\nmin = 0.01\nmax = 10.0\n"
+      "scale = \"log\"\n");
+  ASSERT_EQ(plan.spec.controllers, (std::vector<std::string>{"sosmc", "asosmc"}));
   TempDir dir("tune-threads");
   for (unsigned threads : {1u, 2u}) {
     TuneOptions o;
@@ -101,7 +105,8 @@ TEST(Tuner, OneAndTwoThreadsWriteTheSameBytes) {
     o.threads = threads;
     RunTune(plan, o);
   }
-  for (const char* f : {"tuned.toml", "tune.json", "sosmc/history.csv", "tune-setup.json"})
+  for (const char* f :
+       {"tuned.toml", "tune.json", "sosmc/history.csv", "asosmc/history.csv", "tune-setup.json"})
     EXPECT_EQ(ReadBytes(dir / "t1" / f), ReadBytes(dir / "t2" / f)) << f;
 }
 
