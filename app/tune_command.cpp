@@ -107,7 +107,7 @@ int TuneCommand(const TuneCommandOptions& o, std::ostream& out, std::ostream& er
       (void)scenario::RemoveStaleTemporaries(options.out);
     const bool tty = !o.quiet && ::isatty(STDERR_FILENO) == 1;
     if (!o.quiet)
-      options.on_progress = [&err, tty, last = std::string()](const tune::TuneProgress& p) mutable {
+      options.on_progress = [&err, tty](const tune::TuneProgress& p) {
         const double fresh = static_cast<double>(p.done - p.resumed);
         const double rate = p.elapsed_s > 0 ? fresh / p.elapsed_s : 0.0;
         const double eta = rate > 0 ? static_cast<double>(p.budget - p.done) / rate : NAN;
@@ -120,12 +120,12 @@ int TuneCommand(const TuneCommandOptions& o, std::ostream& out, std::ostream& er
                       static_cast<unsigned long long>(p.budget),
                       static_cast<unsigned long long>(p.resumed), p.best, rate,
                       Seconds(eta).c_str());
-        // On a terminal the line is redrawn; in a log, one line per controller when it ends.
+        // On a terminal the line is redrawn (one line, the controller that reported last); in
+        // a log, one line per controller when it ends.
         if (tty) {
           err << "\r" << buf << "   " << std::flush;
-        } else if (p.done == p.budget && last != p.controller) {
+        } else if (p.finished) {
           err << buf << "\n";
-          last = p.controller;
         }
       };
     const tune::TuneOutcome r = tune::RunTune(plan, options);

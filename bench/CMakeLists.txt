@@ -6,6 +6,7 @@ file(GLOB quadsmc_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 add_executable(quadsmc_bench ${quadsmc_bench_sources})
 target_link_libraries(quadsmc_bench PRIVATE quadsmc benchmark::benchmark benchmark::benchmark_main)
 target_link_libraries(quadsmc_bench PRIVATE $<TARGET_NAME_IF_EXISTS:quadsmc_sweep>)  # sweep_bench.cpp
+target_link_libraries(quadsmc_bench PRIVATE $<TARGET_NAME_IF_EXISTS:quadsmc_tune>)  # tune_bench.cpp
 target_compile_definitions(quadsmc_bench PRIVATE
                            QUADSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The CLI process benchmark runs the tool built beside it (skipped when the CLI is not built).

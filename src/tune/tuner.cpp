@@ -309,6 +309,8 @@ class Ledger {
   }
 
   std::uint64_t Used() const { return t_.history.size() + pending_.size(); }
+  /// The last progress report of the controller.
+  void Finish() const { Report(true); }
 
  private:
   const Evaluation* Seen(const std::vector<double>& gains) const {
@@ -350,7 +352,7 @@ class Ledger {
     }
   }
 
-  void Report() const {
+  void Report(bool finished = false) const {
     if (!options_.on_progress) return;
     TuneProgress p;
     p.controller = t_.controller;
@@ -361,6 +363,7 @@ class Ledger {
     p.resumed = t_.resumed;
     p.best = t_.history.empty() ? 0.0 : t_.history[t_.best].cost;
     p.elapsed_s = elapsed_;
+    p.finished = finished;
     options_.on_progress(p);
   }
 
@@ -691,6 +694,7 @@ TuneOutcome RunTune(const TunePlan& plan, const TuneOptions& options) {
       return;
     }
     if (t.history.size() < t.optimizer.requested) t.optimizer.requested = t.history.size();
+    ledger.Finish();
     Tally(t);
     t.before = CompareOnScenario(plan, t, t.history.front().gains);
     t.after = CompareOnScenario(plan, t, t.history[t.best].gains);

@@ -103,6 +103,7 @@ struct TuneProgress {
   std::uint64_t resumed = 0;           ///< of `done`, read back from history.csv
   double best = 0.0;
   double elapsed_s = 0.0;  ///< wall time of this controller's new evaluations
+  bool finished = false;   ///< this controller's tuning has ended (its last report)
 };
 
 struct TuneOptions {
