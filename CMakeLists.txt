@@ -24,6 +24,12 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 if(QUADSMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen stops trusting malloc's alignment and frees dynamic storage through its own
+  # offset header, while a library built without the sanitizer (libpagmo: pagmo's cmaes keeps
+  # Eigen vectors that its own code allocates and our inlined destructor frees) uses plain
+  # malloc and free: the two must agree. ASan's malloc on x86-64 returns 16-byte-aligned blocks,
+  # Eigen's default alignment, so the plain path is right for both.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 add_subdirectory(src)
