@@ -45,10 +45,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability_command.cpp AND TARGET quadsmc)
   endif()
 endif()
 
-# Monte Carlo sweeps: `quadsmc sweep` and `quadsmc merge` when src/sweep is built.
+# Monte Carlo sweeps: `quadsmc sweep`, `merge` and `slurm` when src/sweep is built.
 set(QUADSMC_HAVE_SWEEP 0)
 if(TARGET quadsmc_sweep)
-  list(APPEND quadsmc_cli_sources sweep_command.cpp merge_command.cpp)
+  list(APPEND quadsmc_cli_sources sweep_command.cpp merge_command.cpp slurm_command.cpp)
   set(QUADSMC_HAVE_SWEEP 1)
 endif()
 

@@ -20,6 +20,7 @@
 #endif
 #if QUADSMC_HAVE_SWEEP
 #include "merge_command.hpp"
+#include "slurm_command.hpp"
 #include "sweep_command.hpp"
 #endif
 
@@ -169,6 +170,8 @@ int Main(int argc, char** argv, bool& json) {
   CLI::App* sweep_cmd = AddSweepCommand(app, sweep_opts);
   MergeCommandOptions merge_opts;
   CLI::App* merge_cmd = AddMergeCommand(app, merge_opts);
+  SlurmCommandOptions slurm_opts;
+  CLI::App* slurm_cmd = AddSlurmCommand(app, slurm_opts);
 #endif
 
   try {
@@ -250,6 +253,11 @@ int Main(int argc, char** argv, bool& json) {
     merge_opts.quiet = quiet;
     merge_opts.json = json;
     return MergeCommand(merge_opts, std::cout, std::cerr);
+  }
+  if (*slurm_cmd) {
+    slurm_opts.quiet = quiet;
+    slurm_opts.json = json;
+    return SlurmCommand(slurm_opts, std::cout, std::cerr);
   }
 #endif
   return kExitUsage;

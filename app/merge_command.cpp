@@ -52,6 +52,7 @@ int MergeCommand(const MergeCommandOptions& o, std::ostream& out, std::ostream& 
   };
   try {
     std::vector<std::filesystem::path> dirs(o.dirs.begin(), o.dirs.end());
+    sweep::CheckShardFoldersFinished(dirs);  // every unfinished one named, not only the first
     const sweep::SweepPlan plan = sweep::ReadSweepPlan(dirs.front());
     const std::filesystem::path target = o.out_dir.empty()
                                              ? sweep::DefaultSweepDirectory(plan, sweep::Shard{})

@@ -3,7 +3,7 @@
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
 
-add_library(quadsmc_sweep results.cpp spec.cpp statistics.cpp sweep.cpp)
+add_library(quadsmc_sweep results.cpp slurm.cpp spec.cpp statistics.cpp sweep.cpp)
 add_library(quadsmc::sweep ALIAS quadsmc_sweep)
 target_include_directories(quadsmc_sweep PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                 $<INSTALL_INTERFACE:include>)

@@ -524,9 +524,62 @@ SweepPlan PlanOfManifest(const ManifestInfo& m, const fs::path& dir) {
 
 SweepPlan ReadSweepPlan(const fs::path& dir) { return PlanOfManifest(ReadManifest(dir), dir); }
 
+namespace {
+
+/// Why a folder given to merge holds no finished shard, with the shard its journal names.
+std::string UnfinishedFolderText(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return dir.string() + " (no such folder: its shard never started)";
+  const fs::path journal = dir / kJournalName;
+  std::ifstream in(journal, std::ios::binary);
+  std::string identity;
+  if (!in || !std::getline(in, identity))
+    return dir.string() + " (no " + kJournalName +
+           ": not the output folder of a finished `quadsmc sweep`)";
+  // "# quadsmc sweep journal 1; sweep <hash>; samples <n>; shard <i>/<N>" (JournalIdentity)
+  const std::size_t s = identity.find("; samples "), h = identity.find("; shard ");
+  std::uint64_t samples = 0;
+  std::optional<Shard> shard;
+  if (s != std::string::npos && h != std::string::npos && h > s) {
+    const std::string n = identity.substr(s + 10, h - s - 10);
+    std::from_chars(n.data(), n.data() + n.size(), samples);
+    try {
+      shard = ParseShard(identity.substr(h + 8));
+    } catch (const SweepUsageError&) {
+    }
+  }
+  if (!shard) return dir.string() + " (its " + kJournalName + " names no shard)";
+  std::uint64_t rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  rows = rows > 0 ? rows - 1 : 0;  // the header line
+  const std::uint64_t in_shard =
+      shard->index < samples ? (samples - shard->index + shard->count - 1) / shard->count : 0;
+  return dir.string() + " (shard " + shard->Text() + " unfinished: its journal holds " +
+         std::to_string(std::min(rows, in_shard)) + " of its " + std::to_string(in_shard) +
+         " samples)";
+}
+
+}  // namespace
+
+void CheckShardFoldersFinished(const std::vector<fs::path>& dirs) {
+  std::vector<std::string> unfinished;
+  std::error_code ec;
+  for (const fs::path& dir : dirs)
+    if (!fs::exists(dir / kManifestName, ec)) unfinished.push_back(UnfinishedFolderText(dir));
+  if (unfinished.empty()) return;
+  std::string list;
+  for (const std::string& u : unfinished) list += "\n  " + u;
+  throw SweepUsageError("merge: " + std::to_string(unfinished.size()) + " of the " +
+                        std::to_string(dirs.size()) + " folders " +
+                        (unfinished.size() == 1 ? "has" : "have") + " no " + kManifestName +
+                        " (not a finished shard):" + list +
+                        "\nrun those shards again (each resumes from its journal), then merge");
+}
+
 SweepOutcome MergeSweeps(const std::vector<fs::path>& dirs, const fs::path& out) {
   const auto t0 = std::chrono::steady_clock::now();
   if (dirs.empty()) throw SweepUsageError("merge: no shard folders given");
+  CheckShardFoldersFinished(dirs);
   struct ShardDir {
     fs::path dir;
     Shard shard;
@@ -571,11 +624,24 @@ SweepOutcome MergeSweeps(const std::vector<fs::path>& dirs, const fs::path& out)
       ++missing;
       first_missing = k;
     }
-  if (missing > 0)
+  if (missing > 0) {
+    // Shards of one split: name the slices that no folder holds.
+    std::string absent;
+    const std::uint64_t count = shards.front().shard.count;
+    if (std::all_of(shards.begin(), shards.end(),
+                    [&](const ShardDir& s) { return s.shard.count == count; })) {
+      std::vector<bool> given(count, false);
+      for (const ShardDir& s : shards) given[s.shard.index] = true;
+      for (std::uint64_t i = 0; i < count; ++i)
+        if (!given[i]) absent += (absent.empty() ? "" : ", ") + Shard{i, count}.Text();
+      absent = "; no folder holds shard " + absent;
+    }
     throw SweepUsageError("merge: " + std::to_string(missing) + " of " +
                           std::to_string(plan->spec.samples) +
                           " samples are in none of the folders (the first: sample " +
-                          std::to_string(first_missing) + "); merge every shard of the sweep");
+                          std::to_string(first_missing) + ")" + absent +
+                          "; merge every shard of the sweep");
+  }
   std::sort(all.begin(), all.end(),
             [](const SampleResult& a, const SampleResult& b) { return a.index < b.index; });
   std::error_code ec;

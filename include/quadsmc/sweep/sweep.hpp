@@ -125,6 +125,10 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options);
 /// recorded hash this build does not reproduce.
 SweepPlan ReadSweepPlan(const std::filesystem::path& dir);
 
+/// Throws SweepUsageError naming every folder of `dirs` that holds no finished shard (no
+/// sweep.json): a missing folder, or the shard its journal names and how far it got.
+void CheckShardFoldersFinished(const std::vector<std::filesystem::path>& dirs);
+
 /// Combines the outputs of shard folders (each with sweep.json and samples.csv) of one sweep into
 /// `out`: samples.csv, summary.json and sweep.json identical to a single-machine run's. Throws
 /// SweepUsageError when the folders are of different sweeps, overlap or leave samples out.

@@ -1,0 +1,305 @@
+// A sweep as Slurm jobs: settings, estimate, scripts, the job folder (docs/sweeps.md).
+#include "quadsmc/sweep/slurm.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace quadsmc::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kJobManifestName = "slurm.json";
+constexpr const char* kJobManifestFormat = "quadsmc-slurm-1";
+
+/// Slack of every time limit: Slurm kills a task at its limit and does not requeue it, so the
+/// limit is twice the estimate (a node slower than the one that measured, a noisy neighbour)
+/// plus a start-up margin.
+constexpr double kTimeFactor = 2.0;
+constexpr double kTimeMarginSeconds = 600.0;
+/// Memory: twice the estimate, in 64 MiB steps, at least 256 MiB (below that some clusters
+/// refuse a job, and the saving is nothing).
+constexpr double kMemoryFactor = 2.0;
+constexpr std::uint64_t kMemoryStepMib = 64;
+constexpr std::uint64_t kMemoryFloorMib = 256;
+/// Bytes a sample takes in memory, per column of samples.csv: a number is at most 24 characters
+/// in shortest round-trip form; the row is held as text (journal, samples.csv) and parsed
+/// (SampleResult), about four copies at the peak.
+constexpr std::uint64_t kBytesPerCell = 4 * 24;
+/// The merge's statistics: the bootstrap's resamples x samples x controllers, about 0.5 s for the
+/// 1,000-sample, 1,000-resample, 3-controller study (docs/sweeps.md "Statistics").
+constexpr double kMergeSecondsPerResampledSample = 0.5 / (1000.0 * 1000.0 * 3.0);
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+/// Three significant digits, for a cost that may be milliseconds or minutes.
+std::string Seconds(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g s", v);
+  return buf;
+}
+
+std::uint64_t LimitMinutes(double seconds) {
+  return static_cast<std::uint64_t>(std::ceil((kTimeFactor * seconds + kTimeMarginSeconds) / 60.0));
+}
+
+std::uint64_t MemoryMib(double bytes) {
+  const double mib = kMemoryFactor * bytes / (1024.0 * 1024.0);
+  const auto steps = static_cast<std::uint64_t>(std::ceil(mib / kMemoryStepMib));
+  return std::max(kMemoryFloorMib, steps * kMemoryStepMib);
+}
+
+std::uint64_t Columns(const SweepPlan& plan) {
+  const std::string header = plan.layout.Header();
+  return static_cast<std::uint64_t>(std::count(header.begin(), header.end(), ',')) + 1;
+}
+
+/// A job name Slurm shows in squeue: the scenario name, letters, digits, '.', '_' and '-' only.
+std::string JobName(const SweepPlan& plan) {
+  std::string name = "quadsmc-";
+  for (const char c : plan.base.name)
+    name += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ? c
+                                                                                            : '-';
+  return name;
+}
+
+std::string Comment(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const std::string& l : lines) out += "# " + l + "\n";
+  return out;
+}
+
+}  // namespace
+
+SlurmSettings CheckSlurmSettings(const SlurmSettings& s, const SweepPlan& plan) {
+  const auto samples = static_cast<std::int64_t>(plan.spec.samples);
+  const std::int64_t max_shards = std::min(samples, kMaxArrayTasks);
+  if (s.shards < 1 || s.shards > max_shards)
+    throw SweepUsageError("--shards " + std::to_string(s.shards) + ": must be in [1, " +
+                          std::to_string(max_shards) + "] (at most one shard per sample, " +
+                          std::to_string(samples) + " samples, and at most " +
+                          std::to_string(kMaxArrayTasks) +
+                          " array tasks, Slurm's default MaxArraySize)");
+  SlurmSettings out = s;
+  if (out.max_running == 0) out.max_running = s.shards;
+  if (out.max_running < 1 || out.max_running > s.shards)
+    throw SweepUsageError("--max-running " + std::to_string(s.max_running) +
+                          ": must be in [1, N] = [1, " + std::to_string(s.shards) +
+                          "] (tasks of the array running at once)");
+  if (s.cpus_per_task < 1 || s.cpus_per_task > kMaxCpusPerTask)
+    throw SweepUsageError("--cpus-per-task " + std::to_string(s.cpus_per_task) +
+                          ": must be in [1, " + std::to_string(kMaxCpusPerTask) +
+                          "] (the worker threads of each task)");
+  return out;
+}
+
+SlurmEstimate EstimateSlurmJobs(const SweepPlan& plan, const SlurmSettings& s,
+                                const FlightCost& cost) {
+  SlurmEstimate e;
+  const auto shards = static_cast<std::uint64_t>(s.shards);
+  const auto cpus = static_cast<std::uint64_t>(s.cpus_per_task);
+  const std::uint64_t controllers = plan.layout.controllers.size();
+  e.samples_per_task = (plan.spec.samples + shards - 1) / shards;
+  const std::uint64_t per_thread = (e.samples_per_task + cpus - 1) / cpus;
+  e.task_seconds = static_cast<double>(per_thread * controllers) * cost.seconds;
+  e.task_minutes = LimitMinutes(e.task_seconds);
+  const std::uint64_t row_bytes = Columns(plan) * kBytesPerCell;
+  const auto peak = static_cast<double>(cost.peak_memory_bytes);
+  e.task_mib = MemoryMib(peak + static_cast<double>(e.samples_per_task * row_bytes));
+  e.merge_seconds = static_cast<double>(plan.spec.samples) *
+                    static_cast<double>(plan.spec.bootstrap + 1) *
+                    static_cast<double>(controllers) * kMergeSecondsPerResampledSample;
+  e.merge_minutes = LimitMinutes(e.merge_seconds);
+  e.merge_mib = MemoryMib(peak + static_cast<double>(plan.spec.samples * row_bytes));
+
+  const std::string mib = Fixed(peak / (1024.0 * 1024.0), 1) + " MiB";
+  e.lines = {
+      "Estimate per task: " + std::to_string(e.samples_per_task) + " samples on " +
+          std::to_string(cpus) + (cpus == 1 ? " thread: " : " threads: ") +
+          std::to_string(per_thread) + " samples per thread x " + std::to_string(controllers) +
+          " controllers x " + Seconds(cost.seconds) + " per flight = " + Seconds(e.task_seconds),
+      "Cost per flight: " + cost.basis,
+      "Time limit: 2 x the estimate + 10 min, in whole minutes: --time=" +
+          SlurmTime(e.task_minutes) + " (a task killed at its limit is not requeued)",
+      "Memory: 2 x (" + mib + " peak of the measuring process + " +
+          std::to_string(e.samples_per_task) + " samples x " + std::to_string(row_bytes) +
+          " bytes, " + std::to_string(kBytesPerCell) + " per samples.csv column), in " +
+          std::to_string(kMemoryStepMib) + " MiB steps, at least " +
+          std::to_string(kMemoryFloorMib) + " MiB: --mem=" + std::to_string(e.task_mib) + "M",
+      "Merge: " + std::to_string(plan.spec.samples) + " samples x " +
+          std::to_string(plan.spec.bootstrap) + " bootstrap resamples, about " +
+          Seconds(e.merge_seconds) + ": --time=" + SlurmTime(e.merge_minutes) +
+          " --mem=" + std::to_string(e.merge_mib) + "M",
+  };
+  return e;
+}
+
+std::string SlurmTime(std::uint64_t minutes) {
+  const std::uint64_t days = minutes / (24 * 60), h = (minutes / 60) % 24, m = minutes % 60;
+  char buf[64];
+  if (days > 0)
+    std::snprintf(buf, sizeof buf, "%llu-%02llu:%02llu:00", static_cast<unsigned long long>(days),
+                  static_cast<unsigned long long>(h), static_cast<unsigned long long>(m));
+  else
+    std::snprintf(buf, sizeof buf, "%02llu:%02llu:00", static_cast<unsigned long long>(h),
+                  static_cast<unsigned long long>(m));
+  return buf;
+}
+
+std::string ShellWord(std::string_view text) {
+  const bool plain = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("/._-+=:,@").find(c) !=
+                                                              std::string_view::npos;
+  });
+  if (plain) return std::string(text);
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string SlurmPathProblem(const fs::path& dir) {
+  const std::string p = dir.string();
+  for (const char c : p)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) ||
+          std::string_view("/._-+=,@").find(c) != std::string_view::npos))
+      return "the job folder " + p + " holds '" + std::string(1, c) +
+             "': its path may hold only letters, digits and / . _ - + = , @ (it is written into "
+             "#SBATCH lines, where Slurm splits at blanks and reads % as a pattern)";
+  return "";
+}
+
+std::string SlurmArrayScript(const SweepPlan& plan, const SlurmSettings& s,
+                             const SlurmEstimate& e, const SlurmPaths& paths) {
+  const std::string n = std::to_string(s.shards);
+  std::string overrides;
+  for (const std::string& o : plan.overrides) overrides += " --set " + ShellWord(o);
+  std::ostringstream out;
+  out << "#!/bin/bash\n"
+      << "# The shards of sweep '" << plan.base.name << "' (" << plan.hash
+      << ") as a Slurm job array, written by `quadsmc slurm` (docs/sweeps.md).\n"
+      << "# Submit with submit.sh beside it (this array, then the merge job after it).\n#\n"
+      << "# " << plan.spec.samples << " samples in " << n
+      << " shards: task i flies the samples k with k % " << n << " == i, at most "
+      << s.max_running << " tasks at once.\n"
+      << Comment(e.lines) << "#\n"
+      << "# A requeued, pre-empted or resubmitted task resumes from the journal in its shard\n"
+      << "# folder. Resubmit one task by its index: sbatch --array=I " << paths.ArrayScript().string()
+      << "\n"
+      << "#SBATCH --job-name=" << JobName(plan) << "\n"
+      << "#SBATCH --array=0-" << (s.shards - 1) << "%" << s.max_running << "\n"
+      << "#SBATCH --ntasks=1\n"
+      << "#SBATCH --cpus-per-task=" << s.cpus_per_task << "\n"
+      << "#SBATCH --time=" << SlurmTime(e.task_minutes) << "\n"
+      << "#SBATCH --mem=" << e.task_mib << "M\n"
+      << "#SBATCH --requeue\n"
+      << "#SBATCH --open-mode=append\n"
+      << "#SBATCH --output=" << paths.Logs().string() << "/shard-%a.out\n"
+      << "set -euo pipefail\n"
+      << "task=${SLURM_ARRAY_TASK_ID:?run it with sbatch: a task of the job array}\n"
+      << "exec " << ShellWord(paths.quadsmc.string()) << " sweep "
+      << ShellWord(paths.Scenario().string()) << overrides << " --shard \"${task}/" << n
+      << "\" --threads \"${SLURM_CPUS_PER_TASK:-" << s.cpus_per_task << "}\" --out "
+      << ShellWord(paths.dir.string()) << "/shard-\"${task}\" --no-plot\n";
+  return out.str();
+}
+
+std::string SlurmMergeScript(const SweepPlan& plan, const SlurmSettings& s,
+                             const SlurmEstimate& e, const SlurmPaths& paths) {
+  std::ostringstream out;
+  out << "#!/bin/bash\n"
+      << "# The merge of the " << s.shards << " shards of sweep '" << plan.base.name << "' ("
+      << plan.hash << ") into\n# " << paths.Merged().string()
+      << ", written by `quadsmc slurm` (docs/sweeps.md). Submitted to start once every\n"
+      << "# task of the array succeeded (--dependency=afterok); run it again (bash merge.sh, or\n"
+      << "# sbatch merge.sh) after resubmitting a failed task. Missing shards are named, exit 2.\n"
+      << "#SBATCH --job-name=" << JobName(plan) << "-merge\n"
+      << "#SBATCH --ntasks=1\n"
+      << "#SBATCH --cpus-per-task=1\n"
+      << "#SBATCH --time=" << SlurmTime(e.merge_minutes) << "\n"
+      << "#SBATCH --mem=" << e.merge_mib << "M\n"
+      << "#SBATCH --open-mode=append\n"
+      << "#SBATCH --output=" << paths.Logs().string() << "/merge.out\n"
+      << "set -euo pipefail\n"
+      << "shards=()\n"
+      << "for ((i = 0; i < " << s.shards << "; i++)); do shards+=("
+      << ShellWord(paths.dir.string()) << "/shard-\"${i}\"); done\n"
+      << "exec " << ShellWord(paths.quadsmc.string()) << " merge \"${shards[@]}\" --out "
+      << ShellWord(paths.Merged().string()) << (s.plot ? "" : " --no-plot") << "\n";
+  return out.str();
+}
+
+std::vector<std::string> SlurmSubmitCommands(const SlurmPaths& paths) {
+  return {"array=$(sbatch --parsable " + ShellWord(paths.ArrayScript().string()) + ")",
+          "merge=$(sbatch --parsable --dependency=afterok:${array%%;*} " +
+              ShellWord(paths.MergeScript().string()) + ")"};
+}
+
+std::string SlurmSubmitScript(const SweepPlan& plan, const SlurmPaths& paths) {
+  std::string out = "#!/bin/bash\n# Submits the job array of sweep '" + plan.base.name +
+                    "' and its merge, written by `quadsmc slurm` (docs/sweeps.md).\n"
+                    "set -euo pipefail\n";
+  for (const std::string& c : SlurmSubmitCommands(paths)) out += c + "\n";
+  out += "echo \"array job ${array%%;*}, merge job ${merge%%;*}: the merged results will be in " +
+         paths.Merged().string() + "\"\n";
+  return out;
+}
+
+std::string SlurmJobManifestJson(const SweepPlan& plan, const SlurmSettings& s) {
+  return std::string("{\n  \"format\": \"") + kJobManifestFormat +
+         "\",\n  \"scenario\": " + JsonString(plan.base.name) +
+         ",\n  \"sweep_hash\": " + JsonString(plan.hash) +
+         ",\n  \"samples\": " + std::to_string(plan.spec.samples) +
+         ",\n  \"shards\": " + std::to_string(s.shards) + "\n}\n";
+}
+
+std::string SlurmJobFolderProblem(const fs::path& dir, const SweepPlan& plan,
+                                  const SlurmSettings& s) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return "";
+  if (!fs::is_directory(dir, ec)) return dir.string() + " exists and is not a folder";
+  if (fs::is_empty(dir, ec)) return "";
+  const fs::path manifest = dir / kJobManifestName;
+  const std::string choose = "; choose a new folder for this job";
+  std::ifstream in(manifest, std::ios::binary);
+  if (!in)
+    return dir.string() + " exists and is not the job folder of a `quadsmc slurm` (it holds no " +
+           kJobManifestName + ")" + choose;
+  std::ostringstream text;
+  text << in.rdbuf();
+  const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+  if (j.is_discarded() || !j.is_object() || j.value("format", "") != kJobManifestFormat ||
+      !j.contains("sweep_hash") || !j["sweep_hash"].is_string() || !j.contains("shards") ||
+      !j["shards"].is_number_unsigned())
+    return manifest.string() + " is not a job manifest of this quadsmc (format " +
+           kJobManifestFormat + ")" + choose;
+  const std::string hash = j["sweep_hash"].get<std::string>();
+  const auto shards = j["shards"].get<std::uint64_t>();
+  if (hash != plan.hash)
+    return dir.string() + " is the job folder of sweep " + hash + "; this is sweep " + plan.hash +
+           " (another scenario, --set or sweep table)" + choose;
+  if (shards != static_cast<std::uint64_t>(s.shards))
+    return dir.string() + " is the job folder of this sweep in --shards " +
+           std::to_string(shards) + "; --shards " + std::to_string(s.shards) +
+           " would not resume its shards: give --shards " + std::to_string(shards) +
+           ", or choose a new folder";
+  return "";
+}
+
+std::string ParsableJobId(std::string_view text) {
+  const std::size_t end = text.find_first_of(";\n");
+  const std::string_view id = text.substr(0, end);
+  if (id.empty() || !std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return "";
+  return std::string(id);
+}
+
+}  // namespace quadsmc::sweep
