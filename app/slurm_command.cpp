@@ -142,7 +142,8 @@ CLI::App* AddSlurmCommand(CLI::App& app, SlurmCommandOptions& o) {
                                            "1000)]")
       ->required();
   cmd->add_option("-m,--max-running", o.max_running,
-                  "M: tasks running at once (the array's %M), in [1, N]; default N");
+                  "M: tasks running at once (the array's %M), in [1, N]; default N")
+      ->each([&o](const std::string&) { o.max_running_given = true; });
   cmd->add_option("-c,--cpus-per-task", o.cpus_per_task,
                   "threads of each task, in [1, 4096]; default 4");
   cmd->add_option("--flight-seconds", o.flight_seconds,
@@ -169,8 +170,9 @@ int SlurmCommand(const SlurmCommandOptions& o, std::ostream& out, std::ostream& 
   };
   try {
     const sweep::SweepPlan plan = sweep::PlanSweepFile(o.file, o.overrides);
-    const sweep::SlurmSettings settings = sweep::CheckSlurmSettings(
-        {o.shards, o.max_running, o.cpus_per_task, !o.no_plot}, plan);
+    const sweep::SlurmSettings settings{o.shards, o.max_running_given ? o.max_running : o.shards,
+                                        o.cpus_per_task, !o.no_plot};
+    sweep::CheckSlurmSettings(settings, plan);
     if (o.flight_seconds_given && !(std::isfinite(o.flight_seconds) && o.flight_seconds > 0))
       return fail("slurm: --flight-seconds " + ShortestDouble(o.flight_seconds) +
                       ": must be finite and > 0 (wall seconds of one flight)",
@@ -248,9 +250,9 @@ int SlurmCommand(const SlurmCommandOptions& o, std::ostream& out, std::ostream& 
             << merge_id << " (it starts once every task succeeded).\n"
             << "The merged results will be in " << merged << "; logs in "
             << paths.Logs().string() << "/\n"
-            << "A failed or cancelled task I: sbatch --array=I " << paths.ArrayScript().string()
-            << " (it resumes from its journal), then scontrol update jobid=" << merge_id
-            << " dependency=afterok:<its job id>\n";
+            << "A failed or cancelled task I: sbatch --parsable --array=I "
+            << paths.ArrayScript().string() << " (it resumes from its journal), then "
+            << sweep::SlurmRedependCommand(merge_id, "<its job id>", array_id) << "\n";
     }
     if (o.json) {
       nlohmann::json j = {{"dir", paths.dir.string()},

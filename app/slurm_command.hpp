@@ -15,7 +15,8 @@ struct SlurmCommandOptions {
   std::string file;
   std::string dir;                     ///< the job folder
   std::int64_t shards = 0;             ///< --shards N (required)
-  std::int64_t max_running = 0;        ///< --max-running M; 0 = N
+  std::int64_t max_running = 0;        ///< --max-running M, when max_running_given
+  bool max_running_given = false;
   std::int64_t cpus_per_task = 4;      ///< --cpus-per-task C
   double flight_seconds = 0.0;         ///< --flight-seconds; 0 = measured here
   bool flight_seconds_given = false;

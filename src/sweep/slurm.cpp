@@ -80,7 +80,7 @@ std::string Comment(const std::vector<std::string>& lines) {
 
 }  // namespace
 
-SlurmSettings CheckSlurmSettings(const SlurmSettings& s, const SweepPlan& plan) {
+void CheckSlurmSettings(const SlurmSettings& s, const SweepPlan& plan) {
   const auto samples = static_cast<std::int64_t>(plan.spec.samples);
   const std::int64_t max_shards = std::min(samples, kMaxArrayTasks);
   if (s.shards < 1 || s.shards > max_shards)
@@ -89,9 +89,7 @@ SlurmSettings CheckSlurmSettings(const SlurmSettings& s, const SweepPlan& plan) 
                           std::to_string(samples) + " samples, and at most " +
                           std::to_string(kMaxArrayTasks) +
                           " array tasks, Slurm's default MaxArraySize)");
-  SlurmSettings out = s;
-  if (out.max_running == 0) out.max_running = s.shards;
-  if (out.max_running < 1 || out.max_running > s.shards)
+  if (s.max_running < 1 || s.max_running > s.shards)
     throw SweepUsageError("--max-running " + std::to_string(s.max_running) +
                           ": must be in [1, N] = [1, " + std::to_string(s.shards) +
                           "] (tasks of the array running at once)");
@@ -99,7 +97,6 @@ SlurmSettings CheckSlurmSettings(const SlurmSettings& s, const SweepPlan& plan) 
     throw SweepUsageError("--cpus-per-task " + std::to_string(s.cpus_per_task) +
                           ": must be in [1, " + std::to_string(kMaxCpusPerTask) +
                           "] (the worker threads of each task)");
-  return out;
 }
 
 SlurmEstimate EstimateSlurmJobs(const SweepPlan& plan, const SlurmSettings& s,
@@ -192,8 +189,10 @@ std::string SlurmArrayScript(const SweepPlan& plan, const SlurmSettings& s,
       << s.max_running << " tasks at once.\n"
       << Comment(e.lines) << "#\n"
       << "# A requeued, pre-empted or resubmitted task resumes from the journal in its shard\n"
-      << "# folder. Resubmit one task by its index: sbatch --array=I " << paths.ArrayScript().string()
-      << "\n"
+      << "# folder. Resubmit a failed or cancelled task I by its index, then let the merge job\n"
+      << "# wait for it (afterok on an array with a cancelled task is never satisfied):\n"
+      << "#   sbatch --parsable --array=I " << paths.ArrayScript().string() << "\n"
+      << "#   " << SlurmRedependCommand("<merge job>", "<new job>", "<array job>") << "\n"
       << "#SBATCH --job-name=" << JobName(plan) << "\n"
       << "#SBATCH --array=0-" << (s.shards - 1) << "%" << s.max_running << "\n"
       << "#SBATCH --ntasks=1\n"
@@ -241,6 +240,12 @@ std::vector<std::string> SlurmSubmitCommands(const SlurmPaths& paths) {
   return {"array=$(sbatch --parsable " + ShellWord(paths.ArrayScript().string()) + ")",
           "merge=$(sbatch --parsable --dependency=afterok:${array%%;*} " +
               ShellWord(paths.MergeScript().string()) + ")"};
+}
+
+std::string SlurmRedependCommand(std::string_view merge_job, std::string_view new_job,
+                                 std::string_view array_job) {
+  return "scontrol update jobid=" + std::string(merge_job) + " dependency=afterok:" +
+         std::string(new_job) + ",afterany:" + std::string(array_job);
 }
 
 std::string SlurmSubmitScript(const SweepPlan& plan, const SlurmPaths& paths) {

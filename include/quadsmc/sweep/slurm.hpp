@@ -23,14 +23,14 @@ inline constexpr std::int64_t kMaxCpusPerTask = 4096;
 /// What the user chooses (signed, so that a negative value is reported as itself).
 struct SlurmSettings {
   std::int64_t shards = 0;         ///< --shards N: one array task per shard, in [1, min(samples, 1000)]
-  std::int64_t max_running = 0;    ///< --max-running M: the array's %M throttle, in [1, N]; 0: N
+  std::int64_t max_running = 1;    ///< --max-running M: the array's %M throttle, in [1, N]
   std::int64_t cpus_per_task = 4;  ///< --cpus-per-task C: threads of each task, in [1, 4096]
   bool plot = true;                ///< the merge job draws the figures (false: --no-plot)
 };
 
 /// Checks the settings against the plan; throws SweepUsageError naming the option, its value and
-/// the allowed range. Returns the settings with max_running resolved (0 -> N).
-SlurmSettings CheckSlurmSettings(const SlurmSettings& settings, const SweepPlan& plan);
+/// the allowed range.
+void CheckSlurmSettings(const SlurmSettings& settings, const SweepPlan& plan);
 
 /// The cost of one flight (one controller, one sample) and where the number comes from.
 struct FlightCost {
@@ -88,6 +88,11 @@ std::string SlurmMergeScript(const SweepPlan& plan, const SlurmSettings& setting
                              const SlurmEstimate& estimate, const SlurmPaths& paths);
 /// The commands that submit both, the merge after every task succeeded (afterok), one a line.
 std::vector<std::string> SlurmSubmitCommands(const SlurmPaths& paths);
+/// After resubmitting a failed or cancelled task as `new_job`: makes the merge job wait for it
+/// and for the end of the rest of the array (afterok on an array with a cancelled task is never
+/// satisfied, so the merge job would wait forever).
+std::string SlurmRedependCommand(std::string_view merge_job, std::string_view new_job,
+                                 std::string_view array_job);
 /// submit.sh: those commands as a script that prints the two job ids.
 std::string SlurmSubmitScript(const SweepPlan& plan, const SlurmPaths& paths);
 
