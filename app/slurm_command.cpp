@@ -98,13 +98,17 @@ std::uint64_t PeakMemoryBytes() {
 }
 
 /// The cost per flight: given, or measured by flying the first samples of the sweep here.
-sweep::FlightCost MeasureFlightCost(const sweep::SweepPlan& plan, const SlurmCommandOptions& o) {
+sweep::FlightCost MeasureFlightCost(const sweep::SweepPlan& plan, const SlurmCommandOptions& o,
+                                    std::ostream& err) {
   sweep::FlightCost cost;
   if (o.flight_seconds_given) {
     cost.seconds = o.flight_seconds;
     cost.basis = "given (--flight-seconds)";
   } else {
     const std::uint64_t n = std::min<std::uint64_t>(kProbeSamples, plan.spec.samples);
+    if (!o.quiet && !o.json)
+      err << "quadsmc: slurm: flying " << n << (n == 1 ? " sample" : " samples")
+          << " here to measure the cost per flight (--flight-seconds skips it)\n";
     const auto t0 = std::chrono::steady_clock::now();
     for (std::uint64_t k = 0; k < n; ++k) sweep::RunSample(plan, k);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -196,7 +200,7 @@ int SlurmCommand(const SlurmCommandOptions& o, std::ostream& out, std::ostream& 
     if (ec) return fail("slurm: cannot find this quadsmc binary (/proc/self/exe): " +
                             ec.message(), 1);
 
-    const sweep::FlightCost cost = MeasureFlightCost(plan, o);
+    const sweep::FlightCost cost = MeasureFlightCost(plan, o, err);
     const sweep::SlurmEstimate estimate = sweep::EstimateSlurmJobs(plan, settings, cost);
 
     fs::create_directories(paths.Logs(), ec);

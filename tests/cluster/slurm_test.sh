@@ -207,6 +207,9 @@ wait_for "${ARRAY}"
   fail "array ${ARRAY} did not run ${SHARDS} tasks"
 wait_for "${MERGE}"
 compare "${W}/job1"
+# The job writer's estimate beside what the tasks took (each log's "... s on 1 threads").
+took=$(sed -n 's/.* resumed from the journal; \([0-9.]*\) s on .*/\1/p' "${W}"/job1/logs/shard-*.out | xargs)
+say "1: estimate per task: $(sed -n 's/.* per flight = \(.*\)$/\1/p' "${W}/job1/sweep-array.sh"); the tasks took ${took} s"
 say "1: ${SHARDS}-task array ${ARRAY} + merge ${MERGE}: merged bytes = single process ($((SECONDS - T0)) s)"
 
 # --- 2: one task cancelled midway, resubmitted ---------------------------------------------------
