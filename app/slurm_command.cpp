@@ -183,7 +183,7 @@ int SlurmCommand(const SlurmCommandOptions& o, std::ostream& out, std::ostream& 
                   2);
     sweep::SlurmPaths paths;
     paths.dir = fs::absolute(o.dir).lexically_normal();
-    if (paths.dir.has_filename() == false) paths.dir = paths.dir.parent_path();
+    if (!paths.dir.has_filename()) paths.dir = paths.dir.parent_path();  // "DIR/"
     if (const std::string p = sweep::SlurmPathProblem(paths.dir); !p.empty())
       return fail("slurm: DIR: " + p, 2);
     if (auto problem = OutputFolderProblem(paths.dir)) return fail("slurm: " + *problem, 2);

@@ -194,7 +194,10 @@ std::string SlurmArrayScript(const SweepPlan& plan, const SlurmSettings& s,
       << "#   sbatch --parsable --array=I " << paths.ArrayScript().string() << "\n"
       << "#   " << SlurmRedependCommand("<merge job>", "<new job>", "<array job>") << "\n"
       << "#SBATCH --job-name=" << JobName(plan) << "\n"
-      << "#SBATCH --array=0-" << (s.shards - 1) << "%" << s.max_running << "\n"
+      << "#SBATCH --array="
+      << (s.shards == 1 ? std::string("0")
+                        : "0-" + std::to_string(s.shards - 1) + "%" + std::to_string(s.max_running))
+      << "\n"
       << "#SBATCH --ntasks=1\n"
       << "#SBATCH --cpus-per-task=" << s.cpus_per_task << "\n"
       << "#SBATCH --time=" << SlurmTime(e.task_minutes) << "\n"

@@ -5,7 +5,8 @@
 # submits a sweep through `quadsmc slurm` as a 4-task array plus its merge job, and compares the
 # merged samples.csv and summary.json byte for byte with one `quadsmc sweep` process; then
 # submits it again, cancels one task midway, resubmits it (it resumes from its journal) and
-# compares again. The cluster is stopped and its folder removed whatever happens.
+# compares again; in that submission another task is requeued midway (scontrol requeue) and
+# resumes too. The cluster is stopped and its folder removed whatever happens.
 #
 #   bash tests/cluster/slurm_test.sh [QUADSMC]      (default $QUADSMC or build/release/app/quadsmc)
 #
@@ -22,6 +23,7 @@ SETS=(--set sweep.samples=800 --set sweep.bootstrap=200)
 SHARDS=4
 WAIT_S=240          # the most any submission may take to finish
 CANCELLED_TASK=1    # the task cancelled midway in the second submission
+REQUEUED_TASK=2     # the task requeued midway (scontrol requeue, as a pre-emption does)
 T0=${SECONDS}
 
 say() { echo "slurm_test: $*"; }
@@ -215,21 +217,38 @@ say "1: ${SHARDS}-task array ${ARRAY} + merge ${MERGE}: merged bytes = single pr
 # --- 2: one task cancelled midway, resubmitted ---------------------------------------------------
 J=${W}/job2
 submit "${J}"
+# Waits until task $1 of the array runs with at least 10 samples in its journal (2 header lines).
+midway() {
+  local task=${ARRAY}_$1 journal=${J}/shard-$1/journal.csv deadline=$((SECONDS + WAIT_S))
+  until [ "$(states "${task}")" = RUNNING ] && [ -f "${journal}" ] && [ "$(wc -l <"${journal}")" -ge 12 ]; do
+    ((SECONDS < deadline)) || fail "task ${task} never got 10 samples into its journal"
+    [ "$(states "${task}")" = COMPLETED ] && fail "task ${task} finished before it could be stopped midway"
+    sleep 0.1
+  done
+}
 task=${ARRAY}_${CANCELLED_TASK}
 journal=${J}/shard-${CANCELLED_TASK}/journal.csv
-deadline=$((SECONDS + WAIT_S))
-# Midway: running, with at least 10 samples in its journal (2 header lines).
-until [ "$(states "${task}")" = RUNNING ] && [ -f "${journal}" ] && [ "$(wc -l <"${journal}")" -ge 12 ]; do
-  ((SECONDS < deadline)) || fail "task ${task} never got 10 samples into its journal"
-  [ "$(states "${task}")" = COMPLETED ] && fail "task ${task} finished before it could be cancelled"
-  sleep 0.1
-done
+midway "${CANCELLED_TASK}"
 scancel "${task}"
 for _ in $(seq 100); do [ "$(states "${task}")" = CANCELLED ] && break; sleep 0.1; done
 [ "$(states "${task}")" = CANCELLED ] || fail "task ${task} is '$(states "${task}")' after scancel"
 [ ! -f "${J}/shard-${CANCELLED_TASK}/sweep.json" ] || fail "task ${task} finished before its cancel took effect"
 rows=$(($(wc -l <"${journal}") - 2))
 say "2: cancelled task ${task} midway, ${rows} samples in its journal"
+
+# Requeued midway (the task's --requeue): Slurm holds a requeued job about two minutes before
+# it may start again; StartTime=now, applied once it is pending again (and repeated while its
+# reason is still BeginTime), lifts the hold, so the test does not wait for it.
+midway "${REQUEUED_TASK}"
+scontrol requeue "${ARRAY}_${REQUEUED_TASK}"
+for _ in $(seq 100); do   # once the requeued job is pending again, held by its begin time
+  if [ "$(states "${ARRAY}_${REQUEUED_TASK}")" = PENDING ]; then
+    scontrol update jobid="${ARRAY}_${REQUEUED_TASK}" StartTime=now 2>/dev/null || true
+    [ "$(field "${ARRAY}_${REQUEUED_TASK}" Reason)" != BeginTime ] && break
+  fi
+  sleep 0.2
+done
+say "2: requeued task ${ARRAY}_${REQUEUED_TASK} midway"
 
 # The merge, run by hand now, names the unfinished shard and writes nothing.
 set +e
@@ -248,8 +267,11 @@ again=${again%%;*}
 scontrol update jobid="${MERGE}" dependency="afterok:${again},afterany:${ARRAY}"
 wait_for "${again}"
 wait_for "${MERGE}"
-grep -Eq "[0-9]+ samples flown, [1-9][0-9]* resumed from the journal" "${J}/logs/shard-${CANCELLED_TASK}.out" ||
-  fail "the resubmitted task did not resume from its journal: $(tail -n 3 "${J}/logs/shard-${CANCELLED_TASK}.out")"
+for t in "${CANCELLED_TASK}" "${REQUEUED_TASK}"; do
+  grep -Eq "[0-9]+ samples flown, [1-9][0-9]* resumed from the journal" "${J}/logs/shard-${t}.out" ||
+    fail "task ${t}, cancelled or requeued midway, did not resume from its journal: $(tail -n 3 "${J}/logs/shard-${t}.out")"
+done
+[ "$(field "${ARRAY}_${REQUEUED_TASK}" Restarts)" = 1 ] || fail "task ${ARRAY}_${REQUEUED_TASK} was not restarted once"
 compare "${J}"
-say "2: resubmitted as job ${again}, resumed from its journal; merged bytes = single process"
+say "2: resubmitted as job ${again}; both tasks resumed from their journals; merged bytes = single process"
 say "PASS in $((SECONDS - T0)) s"

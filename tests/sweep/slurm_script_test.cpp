@@ -79,6 +79,14 @@ TEST_F(SlurmScripts, TheArrayHasOneRequeueableTaskPerShardAndTheEstimatedLimits)
   EXPECT_LT(s.find("# Estimate per task"), s.find("#SBATCH"));
 }
 
+TEST_F(SlurmScripts, OneShardIsAnArrayOfTheOneIndex) {
+  const SlurmSettings one{1, 1, 2, true};
+  const std::string s =
+      SlurmArrayScript(plan_, one, EstimateSlurmJobs(plan_, one, cost_), paths_);
+  EXPECT_TRUE(HasLine(s, "#SBATCH --array=0")) << s;
+  EXPECT_NE(s.find("--shard \"${task}/1\""), std::string::npos) << s;
+}
+
 TEST_F(SlurmScripts, ATaskRunsItsShardIntoItsOwnFolderWithItsCpus) {
   const SlurmEstimate e = EstimateSlurmJobs(plan_, settings_, cost_);
   const fs::path script = tmp_ / "array.sh";
