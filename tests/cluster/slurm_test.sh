@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A sweep on a live Slurm scheduler (docs/sweeps.md "On a Slurm cluster"): installs Slurm and
 # MUNGE when missing, starts a single-node cluster on localhost from a temporary folder (munged,
-# slurmctld, slurmd on their own ports and socket; no system service or file of /etc touched),
+# slurmctld, slurmd on their own ports and socket, configured there only: no system service
+# started, no file of /etc written by the test),
 # submits a sweep through `quadsmc slurm` as a 4-task array plus its merge job, and compares the
 # merged samples.csv and summary.json byte for byte with one `quadsmc sweep` process; then
 # submits it again, cancels one task midway, resubmits it (it resumes from its journal) and
@@ -17,8 +18,8 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 QUADSMC=${1:-${QUADSMC:-${ROOT}/build/release/app/quadsmc}}
 SCENARIO=${ROOT}/scenarios/paper-robustness.toml
-# 800 paper flights x 3 controllers, about 7 s per 200-sample task on one core: long enough to
-# cancel a task midway, short enough for the whole test to take about two minutes.
+# 800 paper flights x 3 controllers, 7 to 13 s per 200-sample task on one core (idle to loaded):
+# long enough to stop a task midway, short enough for the whole test to take about two minutes.
 SETS=(--set sweep.samples=800 --set sweep.bootstrap=200)
 SHARDS=4
 WAIT_S=240          # the most any submission may take to finish
