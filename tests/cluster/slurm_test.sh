@@ -2,12 +2,12 @@
 # A sweep on a live Slurm scheduler (docs/sweeps.md "On a Slurm cluster"): installs Slurm and
 # MUNGE when missing, starts a single-node cluster on localhost from a temporary folder (munged,
 # slurmctld, slurmd on their own ports and socket, configured there only: no system service
-# started, no file of /etc written by the test),
-# submits a sweep through `quadsmc slurm` as a 4-task array plus its merge job, and compares the
-# merged samples.csv and summary.json byte for byte with one `quadsmc sweep` process; then
-# submits it again, cancels one task midway, resubmits it (it resumes from its journal) and
-# compares again; in that submission another task is requeued midway (scontrol requeue) and
-# resumes too. The cluster is stopped and its folder removed whatever happens.
+# started, no file of /etc written by the test), submits a sweep through `quadsmc slurm` as a
+# 4-task array plus its merge job, and compares the merged samples.csv and summary.json byte
+# for byte with one `quadsmc sweep` process; then submits it again, cancels one task midway,
+# resubmits it (it resumes from its journal) and compares again; in that submission another
+# task is requeued midway (scontrol requeue) and resumes too. The cluster is stopped and its
+# folder removed whatever happens.
 #
 #   bash tests/cluster/slurm_test.sh [QUADSMC]      (default $QUADSMC or build/release/app/quadsmc)
 #
