@@ -224,6 +224,16 @@ Shard ParseShard(std::string_view text) {
   return s;
 }
 
+toml::table EffectiveTable(const std::string& effective_text, const std::string& source) {
+  toml::table t = scenario::ParseScenarioText(effective_text, source + " (effective scenario)");
+  // [plant] holds the vehicle keys only where the plant differs from [vehicle]; else it takes
+  // them from [vehicle] (the same values the loader gives it).
+  toml::table& plant = *t.emplace<toml::table>("plant").first->second.as_table();
+  for (const auto& [key, value] : *t.get("vehicle")->as_table())
+    if (!plant.contains(key.str())) plant.insert(key, value);
+  return t;
+}
+
 SweepPlan PlanSweep(std::string_view text, std::string_view source,
                     const std::vector<std::string>& overrides) {
   SweepPlan plan;
@@ -249,16 +259,8 @@ SweepPlan PlanSweep(std::string_view text, std::string_view source,
   const toml::table& sweep_table = *sweep_node->as_table();
   plan.base = scenario::ScenarioFromTable(table, source);
 
-  // The table every sample starts from: every default explicit, [plant] included, so key
-  // paths such as plant.mass or plant.drag[3] exist and have a nominal value.
   const std::string effective_text = scenario::ScenarioToToml(plan.base);
-  plan.effective =
-      scenario::ParseScenarioText(effective_text, plan.source + " (effective scenario)");
-  // [plant] holds the vehicle keys only where the plant differs from [vehicle]; else it takes
-  // them from [vehicle] (the same values the loader gives it).
-  toml::table& plant = *plan.effective.emplace<toml::table>("plant").first->second.as_table();
-  for (const auto& [key, value] : *plan.effective.get("vehicle")->as_table())
-    if (!plant.contains(key.str())) plant.insert(key, value);
+  plan.effective = EffectiveTable(effective_text, plan.source);
 
   plan.layout.metrics = MetricLayout::ForSimulation(plan.base.simulation);
   plan.spec = ParseSweepSpec(sweep_table, plan.effective, source, plan.layout.metrics.names);
@@ -270,14 +272,18 @@ SweepPlan PlanSweep(std::string_view text, std::string_view source,
   return plan;
 }
 
-SweepPlan PlanSweepFile(const fs::path& path, const std::vector<std::string>& overrides) {
+std::string ReadScenarioText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw ScenarioError(path.string() + ": error: cannot read the file", path.string(), 0, 0, "",
                         "", "");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return PlanSweep(ss.str(), path.string(), overrides);
+  return ss.str();
+}
+
+SweepPlan PlanSweepFile(const fs::path& path, const std::vector<std::string>& overrides) {
+  return PlanSweep(ReadScenarioText(path), path.string(), overrides);
 }
 
 SampleResult RunSample(const SweepPlan& plan, std::uint64_t index) {

@@ -19,6 +19,7 @@
 #include "quadsmc/simulation/registry.hpp"
 #include "quadsmc/simulation/simulation.hpp"
 #include "quadsmc/stability/stability_analysis.hpp"
+#include "quadsmc/sweep/sweep.hpp"
 
 namespace quadsmc {
 
@@ -477,13 +478,7 @@ TunePlan PlanTune(std::string_view text, std::string_view source,
   plan.base = scenario::ScenarioFromTable(table, source);
 
   const std::string effective_text = scenario::ScenarioToToml(plan.base);
-  plan.effective =
-      scenario::ParseScenarioText(effective_text, plan.source + " (effective scenario)");
-  // [plant] holds the vehicle keys only where the plant differs from [vehicle]: the same
-  // completion the sweep makes, so a drawn plant key has its nominal value.
-  toml::table& plant = *plan.effective.emplace<toml::table>("plant").first->second.as_table();
-  for (const auto& [key, value] : *plan.effective.get("vehicle")->as_table())
-    if (!plant.contains(key.str())) plant.insert(key, value);
+  plan.effective = sweep::EffectiveTable(effective_text, plan.source);
 
   plan.metrics = sweep::MetricLayout::ForSimulation(plan.base.simulation);
   std::vector<std::string> names;
@@ -524,13 +519,7 @@ TunePlan PlanTune(std::string_view text, std::string_view source,
 }
 
 TunePlan PlanTuneFile(const fs::path& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw ScenarioError(path.string() + ": error: cannot read the file", path.string(), 0, 0, "",
-                        "", "");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return PlanTune(ss.str(), path.string(), overrides);
+  return PlanTune(sweep::ReadScenarioText(path), path.string(), overrides);
 }
 
 double FlightCost(const TunePlan& plan, const sweep::RunOutcome& run, double duration) {

@@ -20,21 +20,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#ifdef QUADSMC_CLI
-constexpr const char* kCli = QUADSMC_CLI;
-#else
-constexpr const char* kCli = nullptr;
-#endif
+using test::kCli;
+using test::Result;
 
 pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {
   return test::Spawn(kCli, args, out, err);
 }
 using test::Wait;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
 
 class Cli : public ::testing::Test {
  protected:

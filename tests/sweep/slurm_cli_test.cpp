@@ -2,10 +2,7 @@
 // job ids as --parsable does): --dry-run submits nothing, a submission passes the array's id to
 // the merge's afterok, bad input exits 2 and writes nothing; `quadsmc merge` names the shards
 // that are missing. tests/cluster/slurm_test.sh runs the same on a live scheduler.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <string>
 #include <vector>
@@ -17,16 +14,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#ifdef QUADSMC_CLI
-constexpr const char* kCli = QUADSMC_CLI;
-#else
-constexpr const char* kCli = nullptr;
-#endif
-
-struct Result {
-  int code;
-  std::string out, err;
-};
+using test::kCli;
+using test::Result;
 
 class SlurmCli : public ::testing::Test {
  protected:
@@ -43,24 +32,8 @@ class SlurmCli : public ::testing::Test {
   /// Runs quadsmc with PATH = `path` (the stand-in's folder, or one without sbatch).
   Result Run(const std::vector<std::string>& args, const std::string& path) {
     const fs::path out = tmp_ / "stdout.txt", err = tmp_ / "stderr.txt";
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      ::dup2(o, STDOUT_FILENO);
-      ::dup2(e, STDERR_FILENO);
-      ::setenv("PATH", path.c_str(), 1);
-      std::vector<char*> argv;
-      argv.push_back(const_cast<char*>(kCli));
-      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      ::execv(kCli, argv.data());
-      ::_exit(127);
-    }
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status),
-            test::ReadBytes(out), test::ReadBytes(err)};
+    const int code = test::Wait(test::Spawn(kCli, args, out, err, path.c_str()));
+    return {code, test::ReadBytes(out), test::ReadBytes(err)};
   }
   Result Slurm(const fs::path& dir, std::vector<std::string> extra,
                const std::string& path_kind = "stand-in") {

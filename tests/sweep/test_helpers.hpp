@@ -29,15 +29,31 @@ inline void WriteBytes(const std::filesystem::path& p, const std::string& text) 
   out << text;
 }
 
-/// Starts `cli args...` with stdout and stderr sent to files; returns its pid.
+/// The `quadsmc` binary the tests run (nullptr when the CLI is not built).
+#ifdef QUADSMC_CLI
+inline constexpr const char* kCli = QUADSMC_CLI;
+#else
+inline constexpr const char* kCli = nullptr;
+#endif
+
+/// What a run of the binary gave: its exit code, stdout and stderr.
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+/// Starts `cli args...` with stdout and stderr sent to files (and PATH set to `path` when
+/// given); returns its pid.
 inline pid_t Spawn(const char* cli, const std::vector<std::string>& args,
-                   const std::filesystem::path& out, const std::filesystem::path& err) {
+                   const std::filesystem::path& out, const std::filesystem::path& err,
+                   const char* path = nullptr) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(o, STDOUT_FILENO);
     ::dup2(e, STDERR_FILENO);
+    if (path != nullptr) ::setenv("PATH", path, 1);
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(cli));
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));

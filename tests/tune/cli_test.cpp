@@ -19,16 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using sweep::test::ReadBytes;
 
-#ifdef QUADSMC_CLI
-constexpr const char* kCli = QUADSMC_CLI;
-#else
-constexpr const char* kCli = nullptr;
-#endif
-
-struct Result {
-  int code;
-  std::string out, err;
-};
+using sweep::test::kCli;
+using sweep::test::Result;
 
 class TuneCli : public ::testing::Test {
  protected:

@@ -50,11 +50,18 @@ struct SweepPlan {
   std::string hash;  ///< FNV-1a 64 of the effective scenario and the canonical sweep spec
 };
 
+/// The table every sample (or tuning candidate) starts from: the effective scenario's text
+/// (scenario::ScenarioToToml: every default explicit) parsed, with an explicit [plant], so key
+/// paths such as plant.mass or plant.drag[3] exist and have their nominal value.
+toml::table EffectiveTable(const std::string& effective_text, const std::string& source);
+
 /// Parses the text, applies the overrides ("key.path=value", the `--set` syntax; sweep keys such
 /// as sweep.samples included), splits off [sweep], validates the scenario and the sweep spec.
 /// Throws scenario::ScenarioError (exit 2) for any problem, naming the key path.
 SweepPlan PlanSweep(std::string_view text, std::string_view source,
                     const std::vector<std::string>& overrides = {});
+/// A scenario file's text; scenario::ScenarioError (exit 2) when it cannot be read.
+std::string ReadScenarioText(const std::filesystem::path& path);
 /// Reads the file (scenario::ScenarioError when unreadable), then PlanSweep.
 SweepPlan PlanSweepFile(const std::filesystem::path& path,
                         const std::vector<std::string>& overrides = {});
