@@ -13,6 +13,15 @@ option(QUADSMC_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(QUADSMC_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(QUADSMC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(QUADSMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The Python module (python/, docs/python.md; needs pybind11-dev). Off by default under the
+# sanitizers: an ASan-built extension cannot be loaded into the system interpreter, which is not
+# built with ASan (the ASan runtime must come first in the process).
+if(QUADSMC_SANITIZE)
+  set(quadsmc_python_default OFF)
+else()
+  set(quadsmc_python_default ON)
+endif()
+option(QUADSMC_BUILD_PYTHON "Build the quadsmc Python module" ${quadsmc_python_default})
 
 include(cmake/QuadsmcWarnings.cmake)
 
@@ -30,6 +39,10 @@ add_subdirectory(src)
 
 if(QUADSMC_BUILD_CLI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
   add_subdirectory(app)
+endif()
+
+if(QUADSMC_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
 endif()
 
 if(QUADSMC_BUILD_TESTS)

@@ -34,8 +34,8 @@ endif()
 
 configure_file(build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.hpp @ONLY)
 
-set(quadsmc_cli_sources main.cpp run_command.cpp output_writers.cpp equations.cpp plot_step.cpp
-    list_command.cpp ${quadsmc_git_source})
+set(quadsmc_cli_sources main.cpp run_command.cpp output_writers.cpp metrics_json.cpp equations.cpp
+    plot_step.cpp list_command.cpp ${quadsmc_git_source})
 set(QUADSMC_HAVE_STABILITY 0)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability_command.cpp AND TARGET quadsmc)
   file(GLOB quadsmc_stability_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/stability/*.cpp)

@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "metrics_json.hpp"
 #include "quadsmc/scenario/atomic_file.hpp"
 #include "quadsmc/scenario/scenario.hpp"
 #include "quadsmc/simulation/simulation.hpp"
@@ -22,17 +23,6 @@ namespace quadsmc::cli {
 
 /// An output file could not be written (exit code 1).
 using scenario::IoError;
-
-/// One finished flight with its wall-clock time.
-struct RunRecord {
-  RunResult result;
-  std::string law;  ///< LawLabel of its controller
-  double wall_time_s = 0.0;
-};
-
-/// What the `law` column of the results says of a controller: the reaching law of the
-/// sliding-mode kind ("asosmc", "csmc-bl", ...), the kind's name for the others ("pid").
-std::string LawLabel(const AnyControllerConfig& controller);
 
 /// Writes dir/name through a temporary and a rename (quadsmc/scenario/atomic_file.hpp).
 using scenario::WriteFileAtomically;
@@ -44,8 +34,6 @@ std::string ShortestDouble(double v);
 /// round-trip precision). Returns false on a write error.
 bool WriteLogCsv(std::FILE* f, const RunResult& result);
 
-/// metrics.json, in the structure fixed with the plotting step (docs/outputs.md).
-nlohmann::json MetricsJson(const scenario::Scenario& s, const std::vector<RunRecord>& runs);
 /// metrics.csv: controller,law,status,window,complete,channel,metric,value (long format).
 std::string MetricsCsv(const std::vector<RunRecord>& runs, const scenario::Scenario& s);
 
@@ -61,9 +49,6 @@ nlohmann::json ManifestJson(const scenario::Scenario& s, const std::vector<RunRe
 
 /// The effective scenario (ScenarioToTable) as a JSON object.
 nlohmann::json ScenarioJson(const scenario::Scenario& s);
-
-/// Whether a window of a run is complete: the run completed (a diverged run's windows never are).
-bool WindowComplete(const RunRecord& run);
 
 /// The current UTC time as ISO 8601 with a "Z" suffix.
 std::string UtcNowIso8601();

@@ -449,6 +449,7 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options) {
       lock.unlock();
       report(n);
       reported = n;
+      if (options.cancel && !stop.load() && options.cancel()) stop = true;
       lock.lock();
     }
     // The final count, also when the workers were done before the first report (a short or a

@@ -96,6 +96,11 @@ struct SweepOptions {
   std::function<void(const Progress&)> on_progress;
   /// Called once, before any flight, when the journal had rows that could not be read back.
   std::function<void(const JournalDrop&)> on_journal_drop;
+  /// Polled from the coordinating thread (with on_progress, and after each finished sample):
+  /// once it returns true no new sample starts, the flights under way finish and are journaled
+  /// (a later call resumes them) and the outputs are not written (finished = false). The Python
+  /// module's Ctrl-C check (docs/python.md).
+  std::function<bool()> cancel;
   /// Test hook: stop after this many new samples (0: no limit), leaving the journal as an
   /// interrupted run would. The outputs are not written.
   std::uint64_t stop_after = 0;
@@ -110,7 +115,7 @@ struct SweepOutcome {
   std::uint64_t resumed = 0;  ///< samples read back from the journal
   std::uint64_t ran = 0;      ///< samples flown by this call
   double wall_s = 0.0;
-  bool finished = true;  ///< false when stop_after stopped it early
+  bool finished = true;  ///< false when stop_after or cancel stopped it early
   /// The journal's rows dropped on resume; rows == 0 when every row was read back.
   JournalDrop journal_drop;
 };

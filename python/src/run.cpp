@@ -1,0 +1,136 @@
+// quadsmc.run: the flights of a scenario as `quadsmc run` flies them, their logs handed over as
+// one NumPy block (docs/python.md "Runs").
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cstring>
+
+#include "bindings.hpp"
+#include "python_controller.hpp"
+#include "quadsmc/scenario/names.hpp"
+
+namespace quadsmc::python {
+
+py::object JsonToPython(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [k, v] : j.items()) d[py::str(k)] = JsonToPython(v);
+      return d;
+    }
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const nlohmann::json& v : j) l.append(JsonToPython(v));
+      return l;
+    }
+    case nlohmann::json::value_t::string:
+      return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.get<double>());
+    default:
+      return py::none();
+  }
+}
+
+py::dict ResultToPython(const scenario::Scenario& s, cli::RunRecord record) {
+  const LogLayout& layout = *record.result.layout;
+  const auto columns = static_cast<py::ssize_t>(layout.size());
+  const auto rows = static_cast<py::ssize_t>(record.result.log.size());
+  // One (columns, rows) block: each column a contiguous row of it, filled without the GIL.
+  py::array_t<double> data({columns, rows});
+  double* out = data.mutable_data();
+  {
+    py::gil_scoped_release release;
+    std::vector<double> flat(static_cast<std::size_t>(columns));
+    for (py::ssize_t i = 0; i < rows; ++i) {
+      layout.Flatten(record.result.log[static_cast<std::size_t>(i)], flat.data());
+      for (py::ssize_t c = 0; c < columns; ++c)
+        out[c * rows + i] = flat[static_cast<std::size_t>(c)];
+    }
+  }
+  py::dict d;
+  d["columns"] = layout.names();
+  d["data"] = std::move(data);
+  d["wall_time_s"] = record.wall_time_s;
+  std::vector<cli::RunRecord> one;
+  one.push_back(std::move(record));  // moves the log, no copy
+  d["metrics"] = JsonToPython(cli::MetricsJson(s, one)["runs"][0]);
+  return d;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// One controller of a run: a scenario controller or a Python one.
+struct Flight {
+  std::optional<AnyControllerConfig> config;
+  std::optional<PythonControllerConfig> python;
+};
+
+std::vector<Flight> FlightsOf(const scenario::Scenario& s, const py::object& controllers) {
+  std::vector<Flight> flights;
+  if (controllers.is_none()) {
+    for (const AnyControllerConfig& c : s.controllers) flights.push_back({c, std::nullopt});
+    return flights;
+  }
+  if (py::isinstance<py::str>(controllers) || !py::isinstance<py::iterable>(controllers))
+    throw py::type_error("run(controllers=...): a list of controller names or Python controllers");
+  for (const py::handle item : controllers) {
+    if (py::isinstance<py::str>(item)) {
+      const std::string want = item.cast<std::string>();
+      auto it = std::find_if(s.controllers.begin(), s.controllers.end(),
+                             [&](const AnyControllerConfig& c) { return ControllerName(c) == want; });
+      if (it == s.controllers.end()) {
+        std::string names;
+        for (const AnyControllerConfig& c : s.controllers)
+          names += (names.empty() ? "" : ", ") + ControllerName(c);
+        throw py::value_error("run: no controller named '" + want + "' in " + s.source +
+                              " (controllers: " + names + ")");
+      }
+      flights.push_back({*it, std::nullopt});
+    } else {
+      flights.push_back({std::nullopt, PythonControllerConfigOf(py::reinterpret_borrow<py::object>(item))});
+    }
+  }
+  return flights;
+}
+
+py::list Run(const PyScenario& ps, const py::object& controllers) {
+  const scenario::Scenario& s = ps.scenario;
+  const std::vector<Flight> flights = FlightsOf(s, controllers);
+  py::list results;
+  for (const Flight& f : flights) {
+    cli::RunRecord rec;
+    const auto t0 = Clock::now();
+    if (f.config) {
+      {
+        py::gil_scoped_release release;
+        rec.result = Simulate(s.simulation, *f.config);
+      }
+      rec.result.controller = ControllerName(*f.config);
+      rec.law = cli::LawLabel(*f.config);
+    } else {
+      rec.result = FlyPythonController(s.simulation, *f.python);
+      rec.law = std::string(PythonController::kName);
+    }
+    rec.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    results.append(ResultToPython(s, std::move(rec)));
+  }
+  return results;
+}
+
+}  // namespace
+
+void BindRun(py::module_& m) {
+  m.def("_run", &Run, py::arg("scenario"), py::arg("controllers") = py::none(),
+        "The flights of the scenario (quadsmc.run wraps each in a Result).");
+}
+
+}  // namespace quadsmc::python
