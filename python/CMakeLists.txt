@@ -13,6 +13,9 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 
 set(quadsmc_python_package ${CMAKE_CURRENT_BINARY_DIR}/quadsmc)
+# For tests/python and bench/: the interpreter and the folder to put on PYTHONPATH.
+set(QUADSMC_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "")
+set(QUADSMC_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "")
 
 # The JSON documents the CLI writes (metrics.json, `stability --json`) are built by the CLI's own
 # pure builders, compiled in here, so the module returns the same data as the files. NO_EXTRAS:

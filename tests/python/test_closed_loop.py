@@ -114,18 +114,20 @@ def test_a_python_pd_holds_hover_on_every_plant(plant):
     s = hover_scenario(plant)
     (r,) = quadsmc.run(s, [PD.for_scenario(s)])
     assert r.completed and r.law == "python" and r.name == "python-pd"
-    settled = r.log["t"] >= 6.0  # position wn = 2 rad/s: ~ 3 time constants of settling
+    settled = r.log["t"] >= 6.0
     for axis, target in zip("xyz", [0.5, -0.5, 1.0]):
-        # Bound: 1 cm, a tenth of the PD's own transient at 4 s (checked in docs/python.md).
-        assert np.max(np.abs(r.log[axis][settled] - target)) < 0.01, axis
+        # The PD's envelope exp(-zeta wn t) = exp(-9.6) ~ 7e-5 of the 1 m offset at 6 s (measured
+        # 5e-5 m): 1 mm leaves a factor of ten and still fails a PD that does not converge.
+        assert np.max(np.abs(r.log[axis][settled] - target)) < 1e-3, axis
 
 
 def test_a_python_pd_tracks_the_paper_trajectory(paper_short):
     (r,) = quadsmc.run(paper_short, [PD.for_scenario(paper_short)])
     after_step = r.log["t"] >= 3.0
-    # Second-order position loop on a 1 rad/s circle of radius 2 m: the lag is below 0.15 m.
+    # The reference's acceleration is fed forward, so what remains of the horizontal error is the
+    # drag and the small-angle tilt inversion: measured 0.052 m; bound 0.1 m (5 % of the radius).
     err = np.hypot(r.log["e_x"][after_step], r.log["e_y"][after_step])
-    assert r.completed and np.max(err) < 0.15
+    assert r.completed and np.max(err) < 0.1
 
 
 def test_a_python_open_loop_is_the_cpp_open_loop_bit_for_bit():
