@@ -35,7 +35,7 @@ target_link_libraries(quadsmc_python PRIVATE quadsmc_sweep quadsmc_scenario quad
 quadsmc_set_warnings(quadsmc_python)
 
 # The pure-Python part, copied next to the extension at build time (edits are picked up).
-set(quadsmc_python_files __init__.py __init__.pyi py.typed)
+set(quadsmc_python_files __init__.py _quadsmc.pyi py.typed)
 set(quadsmc_python_copies)
 foreach(f IN LISTS quadsmc_python_files)
   add_custom_command(OUTPUT ${quadsmc_python_package}/${f}
@@ -47,9 +47,17 @@ endforeach()
 add_custom_target(quadsmc_python_files ALL DEPENDS ${quadsmc_python_copies})
 add_dependencies(quadsmc_python quadsmc_python_files)
 
-# `cmake --install` puts the package into that interpreter's own site-packages (an absolute
-# path, whatever CMAKE_INSTALL_PREFIX is): Debian's python3 then imports it from any folder.
-set(QUADSMC_PYTHON_INSTALL_DIR "${Python3_SITEARCH}" CACHE PATH
+# `cmake --install` puts the package into that interpreter's site-packages for locally installed
+# packages (sysconfig's platlib: /usr/local/lib/python3.11/dist-packages on Debian, where pip
+# installs; /usr/lib/python3/dist-packages is Debian's own), an absolute path whatever
+# CMAKE_INSTALL_PREFIX is, so that python3 imports it from any folder.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                OUTPUT_VARIABLE quadsmc_python_platlib OUTPUT_STRIP_TRAILING_WHITESPACE
+                RESULT_VARIABLE quadsmc_python_platlib_rc)
+if(NOT quadsmc_python_platlib_rc EQUAL 0 OR NOT quadsmc_python_platlib)
+  set(quadsmc_python_platlib ${Python3_SITEARCH})
+endif()
+set(QUADSMC_PYTHON_INSTALL_DIR "${quadsmc_python_platlib}" CACHE PATH
     "Where cmake --install puts the quadsmc Python package")
 install(TARGETS quadsmc_python LIBRARY DESTINATION ${QUADSMC_PYTHON_INSTALL_DIR}/quadsmc)
 foreach(f IN LISTS quadsmc_python_files)
