@@ -52,8 +52,9 @@ def main() -> None:
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
         ax.grid(alpha=0.3)
-    axes[0, 0].set_aspect("equal", adjustable="datalim")
-    axes[0, 0].set_xlim(-4, 4)
+    axes[0, 0].set_xlim(-5, 5)  # CSMC leaves at 48 s: its drift would set the scale
+    axes[0, 0].set_ylim(-5, 5)
+    axes[0, 0].set_aspect("equal")
     axes[1, 0].set_ylim(-3, 3)
     axes[0, 0].legend(fontsize=8)
     fig.suptitle("Kim et al. 2023: CSMC vs SOSMC vs ASOSMC, disturbance from 30 s")

@@ -51,7 +51,7 @@ class Result:
     """
 
     __slots__ = ("name", "law", "status", "end_time", "divergence_reason", "message", "metrics",
-                 "columns", "data", "log", "wall_time_s")
+                 "columns", "log", "wall_time_s")
 
     def __init__(self, raw: Dict[str, Any]) -> None:
         metrics = raw["metrics"]
@@ -64,9 +64,9 @@ class Result:
         self.divergence_reason: Optional[str] = None if divergence is None else divergence["reason"]
         self.message: str = "completed" if divergence is None else divergence["message"]
         self.columns: List[str] = list(raw["columns"])
-        self.data: np.ndarray = raw["data"]
-        self.data.flags.writeable = False
-        self.log: Dict[str, np.ndarray] = {c: self.data[i] for i, c in enumerate(self.columns)}
+        self.log: Dict[str, np.ndarray] = raw["log"]
+        for column in self.log.values():
+            column.flags.writeable = False
         self.wall_time_s: float = raw["wall_time_s"]
 
     @property
@@ -78,6 +78,16 @@ class Result:
     def divergence_time(self) -> Optional[float]:
         """The time of the divergence [s], None for a completed flight."""
         return None if self.completed else self.end_time
+
+    @property
+    def data(self) -> np.ndarray:
+        """The log as one (columns, rows) array, row i the column ``columns[i]`` (a copy)."""
+        return np.stack([self.log[c] for c in self.columns]) if self.columns else np.empty((0, 0))
+
+    @property
+    def rows(self) -> int:
+        """The number of logged instants."""
+        return len(self.log["t"]) if "t" in self.log else 0
 
     def __getitem__(self, column: str) -> np.ndarray:
         return self.log[column]
@@ -91,8 +101,7 @@ class Result:
         return pd.DataFrame({c: self.log[c] for c in self.columns})
 
     def __repr__(self) -> str:
-        return (f"<quadsmc.Result {self.name}: {self.message}, {self.data.shape[1]} rows x "
-                f"{len(self.columns)} columns>")
+        return f"<quadsmc.Result {self.name}: {self.message}, {self.rows} rows x {len(self.columns)} columns>"
 
 
 class PythonController:

@@ -29,10 +29,9 @@ struct PyScenario {
   scenario::Scenario scenario;
 };
 
-/// One finished flight as the dictionary the Python layer wraps in quadsmc.Result: name, law,
-/// status, end_time, divergence (reason, message) or None, metrics (the run's entry of
-/// metrics.json), columns and data, a (columns, rows) float64 array whose row i is column i of the
-/// CLI's CSV.
+/// One finished flight as the dictionary the Python layer wraps in quadsmc.Result: metrics (the
+/// run's entry of metrics.json), columns (the CLI's CSV header), log (column name -> float64
+/// array, views of the run's rows without a copy) and wall_time_s.
 py::dict ResultToPython(const scenario::Scenario& s, cli::RunRecord record);
 
 /// The Python value of a JSON document (dicts, lists, floats, None).

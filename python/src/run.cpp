@@ -2,6 +2,7 @@
 // one NumPy block (docs/python.md "Runs").
 #include <pybind11/stl.h>
 
+#include <array>
 #include <chrono>
 #include <cstring>
 
@@ -39,27 +40,39 @@ py::object JsonToPython(const nlohmann::json& j) {
 }
 
 py::dict ResultToPython(const scenario::Scenario& s, cli::RunRecord record) {
+  // The log is handed over as it is, without a copy: one (rows, doubles of a LogRow) block owning
+  // the RunResult's rows, each column a strided view of it. A LogRow is doubles only, without
+  // padding (static_assert in log.hpp); which double each column is, LogLayout::Flatten says: the
+  // flattened row of a row that holds its own indices.
+  constexpr std::size_t kRowDoubles = sizeof(LogRow) / sizeof(double);
   const LogLayout& layout = *record.result.layout;
-  const auto columns = static_cast<py::ssize_t>(layout.size());
-  const auto rows = static_cast<py::ssize_t>(record.result.log.size());
-  // One (columns, rows) block: each column a contiguous row of it, filled without the GIL.
-  py::array_t<double> data({columns, rows});
-  double* out = data.mutable_data();
-  {
-    py::gil_scoped_release release;
-    std::vector<double> flat(static_cast<std::size_t>(columns));
-    for (py::ssize_t i = 0; i < rows; ++i) {
-      layout.Flatten(record.result.log[static_cast<std::size_t>(i)], flat.data());
-      for (py::ssize_t c = 0; c < columns; ++c)
-        out[c * rows + i] = flat[static_cast<std::size_t>(c)];
+  std::array<double, kRowDoubles> indices;
+  for (std::size_t i = 0; i < kRowDoubles; ++i) indices[i] = static_cast<double>(i);
+  LogRow probe;
+  std::memcpy(static_cast<void*>(&probe), indices.data(), sizeof probe);  // doubles only
+  std::vector<double> offsets(static_cast<std::size_t>(layout.size()));
+  layout.Flatten(probe, offsets.data());
+
+  auto* rows = new std::vector<LogRow>(std::move(record.result.log));
+  const py::capsule owner(rows, [](void* p) { delete static_cast<std::vector<LogRow>*>(p); });
+  const auto n = static_cast<py::ssize_t>(rows->size());
+  const double* base = n > 0 ? reinterpret_cast<const double*>(rows->data()) : nullptr;
+  py::dict log;
+  for (std::size_t c = 0; c < offsets.size(); ++c) {
+    const auto offset = static_cast<py::ssize_t>(offsets[c]);
+    if (n == 0) {
+      log[py::str(layout.names()[c])] = py::array_t<double>(0);
+      continue;
     }
+    log[py::str(layout.names()[c])] =
+        py::array_t<double>({n}, {static_cast<py::ssize_t>(sizeof(LogRow))}, base + offset, owner);
   }
   py::dict d;
   d["columns"] = layout.names();
-  d["data"] = std::move(data);
+  d["log"] = std::move(log);
   d["wall_time_s"] = record.wall_time_s;
   std::vector<cli::RunRecord> one;
-  one.push_back(std::move(record));  // moves the log, no copy
+  one.push_back(std::move(record));  // its log moved out above
   d["metrics"] = JsonToPython(cli::MetricsJson(s, one)["runs"][0]);
   return d;
 }

@@ -79,9 +79,12 @@ def test_bad_controllers_are_refused(paper_short):
         quadsmc.run("not a scenario object".encode())
 
 
-def test_the_log_is_read_only_columns_of_one_block(paper_short):
+def test_the_log_is_read_only_views_of_the_flight_rows(paper_short):
     (r,) = quadsmc.run(paper_short, ["asosmc"])
-    assert all(r.log[c].base is not None for c in r.columns)  # views, not per-column copies
+    # Views of one block (the C++ rows, kept alive by one owner), not per-column copies.
+    owners = {id(r.log[c].base) for c in r.columns}
+    assert len(owners) == 1 and r.log["t"].base is not None
+    assert all(r.log[c].strides == r.log["t"].strides for c in r.columns)
     with pytest.raises(ValueError):
         r.log["x"][0] = 1.0
 
