@@ -23,14 +23,21 @@ const AnyControllerConfig& PaperAsosmc(const scenario::Scenario& s) {
   throw std::runtime_error("scenarios/paper.toml has no asosmc");
 }
 
+// One iteration's work, out of line: what `valgrind --toggle-collect` counts (docs/performance.md).
+[[gnu::noinline]] void CppFlight(const SimulationConfig& s, const AnyControllerConfig& c) {
+  RunResult r = Simulate(s, c);
+  benchmark::DoNotOptimize(r.log.data());
+}
+[[gnu::noinline]] void PythonRun(const py::object& run, const py::object& s, const py::object& c) {
+  py::object results = run(s, c);
+  benchmark::DoNotOptimize(results.ptr());
+}
+
 void BM_PaperFlightCpp(benchmark::State& st) {
   const scenario::Scenario s = scenario::LoadScenario(kPaper);
   const AnyControllerConfig& c = PaperAsosmc(s);
   py::gil_scoped_release release;  // as a C++ program runs it: no interpreter involved
-  for (auto _ : st) {
-    RunResult r = Simulate(s.simulation, c);
-    benchmark::DoNotOptimize(r.log.data());
-  }
+  for (auto _ : st) CppFlight(s.simulation, c);
   st.SetItemsProcessed(st.iterations());
 }
 
@@ -51,10 +58,7 @@ def hold(m, r):
   const py::object run = scope["quadsmc"].attr("run");
   const py::object paper = scope["paper"];
   const py::object which = py::eval(controllers, scope);
-  for (auto _ : st) {
-    py::object results = run(paper, which);
-    benchmark::DoNotOptimize(results.ptr());
-  }
+  for (auto _ : st) PythonRun(run, paper, which);
   st.SetItemsProcessed(st.iterations());
   st.SetLabel(controllers);
 }

@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev                          # tests and benchmarks
   python3 python3-matplotlib python3-numpy                            # figures and the report
   clang libclang-rt-14-dev                                            # the libFuzzer target
+  pybind11-dev python3-pytest   # the Python module and its tests
 )
 
 missing=()
