@@ -6,7 +6,8 @@
 # pybind11-dev), preferred over any other python3 first on PATH (pyenv): set Python3_EXECUTABLE
 # to build for another one.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter the quadsmc module is built for")
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+      "The interpreter the quadsmc module is built for")
 endif()
 find_package(Python3 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
@@ -51,7 +52,8 @@ add_dependencies(quadsmc_python quadsmc_python_files)
 # packages (sysconfig's platlib: /usr/local/lib/python3.11/dist-packages on Debian, where pip
 # installs; /usr/lib/python3/dist-packages is Debian's own), an absolute path whatever
 # CMAKE_INSTALL_PREFIX is, so that python3 imports it from any folder.
-execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+execute_process(COMMAND ${Python3_EXECUTABLE} -c
+                        "import sysconfig; print(sysconfig.get_path('platlib'))"
                 OUTPUT_VARIABLE quadsmc_python_platlib OUTPUT_STRIP_TRAILING_WHITESPACE
                 RESULT_VARIABLE quadsmc_python_platlib_rc)
 if(NOT quadsmc_python_platlib_rc EQUAL 0 OR NOT quadsmc_python_platlib)

@@ -26,7 +26,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def after_disturbance_rmse(scenario: quadsmc.Scenario, beta: float) -> tuple[float, float]:
-    s = scenario.copy().update({"controllers.asosmc.beta.x": beta, "controllers.asosmc.beta.y": beta})
+    s = scenario.copy().update({"controllers.asosmc.beta.x": beta,
+                                "controllers.asosmc.beta.y": beta})
     (r,) = quadsmc.run(s, ["asosmc"])
     if not r.completed:
         return (float("nan"), float("nan"))

@@ -52,7 +52,8 @@ class PD:
                    v["arm_length"], eff["model"].get("yaw_input_coefficient", 1.0), **gains)
 
     def __call__(self, m: quadsmc.Measurement, ref: quadsmc.Reference) -> tuple[float, ...]:
-        a = ref.acceleration + self.kp * (ref.position - m.position) + self.kd * (ref.velocity - m.velocity)
+        a = (ref.acceleration + self.kp * (ref.position - m.position)
+             + self.kd * (ref.velocity - m.velocity))
         phi, theta, psi = m.euler
         p, q, r = m.euler_rates
         u1 = self.m * (self.g + a[2]) / (math.cos(phi) * math.cos(theta))
@@ -73,7 +74,8 @@ def main() -> None:
     scenario = quadsmc.Scenario.load(path)
     pd = PD.for_scenario(scenario)
     results = quadsmc.run(scenario, scenario.controllers + [pd])
-    print(f"{'controller':>12}  {'status':>10}  {'RMSE x [m]':>10}  {'RMSE z [m]':>10}  {'wall [s]':>8}")
+    print(f"{'controller':>12}  {'status':>10}  {'RMSE x [m]':>10}  {'RMSE z [m]':>10}  "
+          f"{'wall [s]':>8}")
     for r in results:
         axes = r.metrics["windows"][0]["axes"]
         rmse = [axes[a]["rmse"] for a in ("x", "z")]

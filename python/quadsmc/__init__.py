@@ -12,6 +12,7 @@ guide; every function returns what the CLI writes for the same scenario.
 
 from __future__ import annotations
 
+import os
 import tempfile
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Union
 
@@ -97,11 +98,13 @@ class Result:
         try:
             import pandas as pd
         except ImportError as e:  # pragma: no cover - depends on the machine
-            raise ImportError("Result.to_pandas() needs pandas (apt-get install python3-pandas)") from e
+            raise ImportError("Result.to_pandas() needs pandas (apt-get install python3-pandas)") \
+                from e
         return pd.DataFrame({c: self.log[c] for c in self.columns})
 
     def __repr__(self) -> str:
-        return f"<quadsmc.Result {self.name}: {self.message}, {self.rows} rows x {len(self.columns)} columns>"
+        return (f"<quadsmc.Result {self.name}: {self.message}, {self.rows} rows x "
+                f"{len(self.columns)} columns>")
 
 
 class PythonController:
@@ -113,12 +116,14 @@ class PythonController:
     the loop, for a controller with memory.
     """
 
-    def __init__(self, fn: Callable[[Measurement, Reference], Sequence[float]], name: str = "python",
-                 output: str = "inputs", reset: Optional[Callable[[], None]] = None) -> None:
+    def __init__(self, fn: Callable[[Measurement, Reference], Sequence[float]],
+                 name: str = "python", output: str = "inputs",
+                 reset: Optional[Callable[[], None]] = None) -> None:
         if not callable(fn):
             raise TypeError(f"PythonController: fn must be callable, got {fn!r}")
         if output not in ("inputs", "rotor_speeds"):
-            raise ValueError(f"PythonController: output = {output!r}, must be one of: 'inputs', 'rotor_speeds'")
+            raise ValueError(f"PythonController: output = {output!r}, must be one of: "
+                             "'inputs', 'rotor_speeds'")
         self.fn = fn
         self.name = name
         self.output = output
@@ -135,15 +140,17 @@ class PythonController:
 ControllerLike = Union[str, Callable[[Measurement, Reference], Sequence[float]]]
 
 
-def _scenario(scenario: Union[Scenario, str]) -> Scenario:
+def _scenario(scenario: Union[Scenario, str, "os.PathLike[str]"]) -> Scenario:
     if isinstance(scenario, Scenario):
         return scenario
-    if isinstance(scenario, str):
+    if isinstance(scenario, (str, os.PathLike)):
         return Scenario.load(scenario)
-    raise TypeError(f"expected a quadsmc.Scenario or a scenario file path, got {type(scenario).__name__}")
+    raise TypeError("expected a quadsmc.Scenario or a scenario file path, got "
+                    f"{type(scenario).__name__}")
 
 
-def run(scenario: Union[Scenario, str], controllers: Optional[Iterable[ControllerLike]] = None) -> List[Result]:
+def run(scenario: Union[Scenario, str],
+        controllers: Optional[Iterable[ControllerLike]] = None) -> List[Result]:
     """Flies the scenario's controllers (or those named, or Python controllers), as ``quadsmc run``.
 
     ``controllers``: None for all the scenario's controllers, in file order; else a list whose
@@ -169,7 +176,8 @@ class ClosedLoop:
         return self._loop.step()
 
     def run_until(self, t: float) -> bool:
-        """Steps to the first control sample at or after ``t`` [s]; False once the flight has ended."""
+        """Steps to the first control sample at or after ``t`` [s]; False once the flight has
+        ended."""
         return self._loop.run_until(t)
 
     def reset(self, initial_state: Optional[Dict[str, Sequence[float]]] = None) -> None:
@@ -209,7 +217,8 @@ class ClosedLoop:
 
 
 def sweep(scenario: Union[Scenario, str], out: Optional[str] = None, threads: int = 0,
-          shard: Optional[str] = None, progress: Optional[Callable[[int, int], None]] = None) -> Dict[str, Any]:
+          shard: Optional[str] = None,
+          progress: Optional[Callable[[int, int], None]] = None) -> Dict[str, Any]:
     """Runs the scenario's Monte Carlo sweep ([sweep] table) as ``quadsmc sweep`` does.
 
     Returns summary.json as a dict. ``out``: the output folder (journal, samples.csv,

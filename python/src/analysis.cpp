@@ -58,16 +58,17 @@ py::dict Sweep(const PyScenario& ps, const std::string& out, unsigned threads,
   d["resumed"] = outcome.resumed;
   d["wall_s"] = outcome.wall_s;
   if (outcome.finished)
-    d["summary"] = py::module_::import("json").attr("loads")(
-        sweep::SummaryJson(outcome.summary, plan.spec));
+    d["summary"] =
+        py::module_::import("json").attr("loads")(sweep::SummaryJson(outcome.summary, plan.spec));
   else
     d["summary"] = py::none();
   return d;
 }
 
-py::object Stability(const PyScenario& ps, bool closed_loop, std::optional<double> reaching_tolerance,
-                     std::optional<double> delta1, std::optional<std::string> reduced_form,
-                     std::optional<std::string> integrator, std::optional<double> horizon) {
+py::object Stability(const PyScenario& ps, bool closed_loop,
+                     std::optional<double> reaching_tolerance, std::optional<double> delta1,
+                     std::optional<std::string> reduced_form, std::optional<std::string> integrator,
+                     std::optional<double> horizon) {
   stability::StabilityOptions options;
   options.run_closed_loop = closed_loop;
   if (reaching_tolerance) options.reaching_tolerance = *reaching_tolerance;
@@ -76,8 +77,8 @@ py::object Stability(const PyScenario& ps, bool closed_loop, std::optional<doubl
   if (reduced_form) {
     bool found = false;
     std::string names;
-    for (const auto f : {stability::ReducedSystemForm::kSpec,
-                         stability::ReducedSystemForm::kPaperLiteral}) {
+    for (const auto f :
+         {stability::ReducedSystemForm::kSpec, stability::ReducedSystemForm::kPaperLiteral}) {
       names += (names.empty() ? "" : ", ") + std::string(stability::ReducedSystemFormName(f));
       if (*reduced_form == stability::ReducedSystemFormName(f)) {
         options.reduced_form = f;
@@ -85,8 +86,8 @@ py::object Stability(const PyScenario& ps, bool closed_loop, std::optional<doubl
       }
     }
     if (!found)
-      throw py::value_error("stability(reduced_form='" + *reduced_form + "'): must be one of: " +
-                            names);
+      throw py::value_error("stability(reduced_form='" + *reduced_form +
+                            "'): must be one of: " + names);
   }
   if (integrator) {
     const auto kind = scenario::EnumFromName<IntegratorKind>(*integrator);
@@ -94,8 +95,8 @@ py::object Stability(const PyScenario& ps, bool closed_loop, std::optional<doubl
       std::string names;
       for (const auto& e : scenario::EnumTable<IntegratorKind>())
         names += (names.empty() ? "" : ", ") + std::string(e.name);
-      throw py::value_error("stability(integrator='" + *integrator + "'): must be one of: " +
-                            names);
+      throw py::value_error("stability(integrator='" + *integrator +
+                            "'): must be one of: " + names);
     }
     options.reduced.integrator = *kind;
   }

@@ -21,9 +21,9 @@ namespace py = pybind11;
 /// and the validated Scenario that table converts to. The overrides are kept as `--set`
 /// assignments so that a sweep plans the same file with the same overrides as the CLI.
 struct PyScenario {
-  std::optional<std::string> path;  ///< the file it was read from (Scenario.load)
-  std::string text;                 ///< the text it was parsed from (Scenario.from_text)
-  std::string source;               ///< the name in messages: the path or "<text>"
+  std::optional<std::string> path;     ///< the file it was read from (Scenario.load)
+  std::string text;                    ///< the text it was parsed from (Scenario.from_text)
+  std::string source;                  ///< the name in messages: the path or "<text>"
   std::vector<std::string> overrides;  ///< "key.path=value", in the order applied
   toml::table table;
   scenario::Scenario scenario;
@@ -33,6 +33,11 @@ struct PyScenario {
 /// run's entry of metrics.json), columns (the CLI's CSV header), log (column name -> float64
 /// array, views of the run's rows without a copy) and wall_time_s.
 py::dict ResultToPython(const scenario::Scenario& s, cli::RunRecord record);
+
+/// The scenario's controller of that name; ValueError naming the caller and the scenario's
+/// controllers when it has none.
+const AnyControllerConfig& ControllerNamed(const scenario::Scenario& s, const std::string& name,
+                                           const char* caller);
 
 /// The Python value of a JSON document (dicts, lists, floats, None).
 py::object JsonToPython(const nlohmann::json& j);

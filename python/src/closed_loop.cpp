@@ -1,5 +1,7 @@
 // quadsmc.ClosedLoop, the Python controller and the measurement and reference objects it sees
 // (docs/python.md "Stepping", "Python controllers").
+#include "quadsmc/simulation/closed_loop.hpp"
+
 #include <pybind11/stl.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include "bindings.hpp"
 #include "python_controller.hpp"
 #include "quadsmc/common/validation.hpp"
-#include "quadsmc/simulation/closed_loop.hpp"
 #include "quadsmc/simulation/registry.hpp"
 
 namespace quadsmc::python {
@@ -54,8 +55,7 @@ void PythonController::Reset() {
 Vec4 PythonController::Call(double t, const VehicleMeasurement& m,
                             const ReferenceSample& ref) const {
   py::gil_scoped_acquire gil;
-  const py::object result =
-      (*config_.callable)(SampleMeasurement{t, m}, SampleReference{t, ref});
+  const py::object result = (*config_.callable)(SampleMeasurement{t, m}, SampleReference{t, ref});
   const Vec4 v = FourNumbers(result, config_.name);
   if (config_.output == PythonOutput::kInputs) return v;
   return mixer_.InputsFromSquaredSpeeds(v.cwiseProduct(v));
@@ -63,9 +63,10 @@ Vec4 PythonController::Call(double t, const VehicleMeasurement& m,
 
 PythonControllerConfig PythonControllerConfigOf(const py::object& controller) {
   if (!PyCallable_Check(controller.ptr()))
-    throw py::type_error("a controller is a controller name of the scenario or a callable "
-                         "(measurement, reference) -> 4 numbers; got " +
-                         py::repr(controller).cast<std::string>());
+    throw py::type_error(
+        "a controller is a controller name of the scenario or a callable "
+        "(measurement, reference) -> 4 numbers; got " +
+        py::repr(controller).cast<std::string>());
   PythonControllerConfig c;
   if (py::hasattr(controller, "name") && py::isinstance<py::str>(controller.attr("name")))
     c.name = controller.attr("name").cast<std::string>();
@@ -81,8 +82,8 @@ PythonControllerConfig PythonControllerConfigOf(const py::object& controller) {
     else if (text == "rotor_speeds")
       c.output = PythonOutput::kRotorSpeeds;
     else
-      throw py::value_error("controller '" + c.name + "': output = " +
-                            py::repr(o).cast<std::string>() +
+      throw py::value_error("controller '" + c.name +
+                            "': output = " + py::repr(o).cast<std::string>() +
                             ", must be one of: 'inputs', 'rotor_speeds'");
   }
   c.callable = std::shared_ptr<py::object>(new py::object(controller), [](py::object* p) {
@@ -103,8 +104,7 @@ RunResult FlyPythonController(const SimulationConfig& config,
   WithPlantModel(config.plant_model, [&](auto plant) {
     using P = typename decltype(plant)::type;
     ClosedLoop<P, PythonController> loop(config, MakePlant(plant, config),
-                                         MakePythonController(config, controller),
-                                         controller.name);
+                                         MakePythonController(config, controller), controller.name);
     py::gil_scoped_release release;
     loop.Reset();
     result = loop.Finish();
@@ -157,28 +157,17 @@ class PyClosedLoop {
   template <class Fn>
   auto Locked(Fn&& fn) {
     std::unique_lock<std::mutex> lock(busy_, std::try_to_lock);
-    if (!lock.owns_lock())
-      throw std::runtime_error("ClosedLoop: already in use by another thread");
+    if (!lock.owns_lock()) throw std::runtime_error("ClosedLoop: already in use by another thread");
     py::gil_scoped_release release;
     return fn();
   }
 
  public:
-  PyClosedLoop(const PyScenario& ps, const py::object& controller)
-      : scenario_(ps.scenario) {
+  PyClosedLoop(const PyScenario& ps, const py::object& controller) : scenario_(ps.scenario) {
     const SimulationConfig& s = scenario_.simulation;
     if (py::isinstance<py::str>(controller)) {
-      const std::string want = controller.cast<std::string>();
-      const AnyControllerConfig* found = nullptr;
-      for (const AnyControllerConfig& c : scenario_.controllers)
-        if (ControllerName(c) == want) found = &c;
-      if (found == nullptr) {
-        std::string names;
-        for (const AnyControllerConfig& c : scenario_.controllers)
-          names += (names.empty() ? "" : ", ") + ControllerName(c);
-        throw py::value_error("ClosedLoop: no controller named '" + want + "' in " + ps.source +
-                              " (controllers: " + names + ")");
-      }
+      const AnyControllerConfig* found =
+          &ControllerNamed(scenario_, controller.cast<std::string>(), "ClosedLoop");
       law_ = cli::LawLabel(*found);
       WithPlantModel(s.plant_model, [&](auto plant) {
         using P = typename decltype(plant)::type;
@@ -192,8 +181,8 @@ class PyClosedLoop {
       law_ = std::string(PythonController::kName);
       WithPlantModel(s.plant_model, [&](auto plant) {
         using P = typename decltype(plant)::type;
-        loop_ = std::make_unique<LoopOf<P, PythonController>>(s, MakePythonController(s, c),
-                                                              c.name);
+        loop_ =
+            std::make_unique<LoopOf<P, PythonController>>(s, MakePythonController(s, c), c.name);
       });
     }
     Reset(py::none());
@@ -208,7 +197,8 @@ class PyClosedLoop {
     return Locked([&] { return loop_->Step(); });
   }
   bool RunUntil(double t) {
-    if (!std::isfinite(t)) throw py::value_error("ClosedLoop.run_until: t = " + FormatDouble(t) + ", must be finite");
+    if (!std::isfinite(t))
+      throw py::value_error("ClosedLoop.run_until: t = " + FormatDouble(t) + ", must be finite");
     // The first control sample at or after t (within a rounding of the step grid).
     const double tolerance = 1e-9 * std::max(1.0, std::abs(t));
     return Locked([&] {
@@ -243,8 +233,9 @@ class PyClosedLoop {
  private:
   InitialCondition InitialFrom(const py::object& value) const {
     if (!py::isinstance<py::dict>(value))
-      throw py::type_error("ClosedLoop.reset(initial_state): a dict with keys position, velocity, "
-                           "euler, euler_rates (3 numbers each), body_rates (3), rotor_speeds (4)");
+      throw py::type_error(
+          "ClosedLoop.reset(initial_state): a dict with keys position, velocity, "
+          "euler, euler_rates (3 numbers each), body_rates (3), rotor_speeds (4)");
     InitialCondition c = scenario_.simulation.initial;
     auto vec = [](const py::handle& v, const std::string& key, int n) {
       const std::vector<double> x = v.cast<std::vector<double>>();
@@ -295,22 +286,38 @@ void BindClosedLoop(py::module_& m) {
   py::class_<SampleMeasurement>(m, "Measurement",
                                 "What a controller sees at a sample (docs/architecture.md "
                                 "'The seams'): SI units, world frame, Z-Y-X Euler angles.")
-      .def_property_readonly("t", [](const SampleMeasurement& s) { return s.t; }, "[s]")
-      .def_property_readonly("position", [](const SampleMeasurement& s) { return Array(s.m.position); }, "x, y, z [m]")
-      .def_property_readonly("velocity", [](const SampleMeasurement& s) { return Array(s.m.velocity); }, "[m/s]")
-      .def_property_readonly("euler", [](const SampleMeasurement& s) { return Array(s.m.euler); }, "phi, theta, psi [rad]")
-      .def_property_readonly("euler_rates", [](const SampleMeasurement& s) { return Array(s.m.euler_rates); }, "[rad/s]")
+      .def_property_readonly(
+          "t", [](const SampleMeasurement& s) { return s.t; }, "[s]")
+      .def_property_readonly(
+          "position", [](const SampleMeasurement& s) { return Array(s.m.position); }, "x, y, z [m]")
+      .def_property_readonly(
+          "velocity", [](const SampleMeasurement& s) { return Array(s.m.velocity); }, "[m/s]")
+      .def_property_readonly(
+          "euler", [](const SampleMeasurement& s) { return Array(s.m.euler); },
+          "phi, theta, psi [rad]")
+      .def_property_readonly(
+          "euler_rates", [](const SampleMeasurement& s) { return Array(s.m.euler_rates); },
+          "[rad/s]")
       .def("__repr__", [](const SampleMeasurement& s) {
         return "<quadsmc.Measurement t=" + FormatDouble(s.t) + ">";
       });
   py::class_<SampleReference>(m, "Reference", "The reference at a sample, with its derivatives.")
-      .def_property_readonly("t", [](const SampleReference& s) { return s.t; }, "[s]")
-      .def_property_readonly("position", [](const SampleReference& s) { return Array(s.ref.position); }, "[m]")
-      .def_property_readonly("velocity", [](const SampleReference& s) { return Array(s.ref.velocity); }, "[m/s]")
-      .def_property_readonly("acceleration", [](const SampleReference& s) { return Array(s.ref.acceleration); }, "[m/s^2]")
-      .def_property_readonly("yaw", [](const SampleReference& s) { return s.ref.yaw; }, "[rad]")
-      .def_property_readonly("yaw_rate", [](const SampleReference& s) { return s.ref.yaw_rate; }, "[rad/s]")
-      .def_property_readonly("yaw_acceleration", [](const SampleReference& s) { return s.ref.yaw_acceleration; }, "[rad/s^2]")
+      .def_property_readonly(
+          "t", [](const SampleReference& s) { return s.t; }, "[s]")
+      .def_property_readonly(
+          "position", [](const SampleReference& s) { return Array(s.ref.position); }, "[m]")
+      .def_property_readonly(
+          "velocity", [](const SampleReference& s) { return Array(s.ref.velocity); }, "[m/s]")
+      .def_property_readonly(
+          "acceleration", [](const SampleReference& s) { return Array(s.ref.acceleration); },
+          "[m/s^2]")
+      .def_property_readonly(
+          "yaw", [](const SampleReference& s) { return s.ref.yaw; }, "[rad]")
+      .def_property_readonly(
+          "yaw_rate", [](const SampleReference& s) { return s.ref.yaw_rate; }, "[rad/s]")
+      .def_property_readonly(
+          "yaw_acceleration", [](const SampleReference& s) { return s.ref.yaw_acceleration; },
+          "[rad/s^2]")
       .def("__repr__", [](const SampleReference& s) {
         return "<quadsmc.Reference t=" + FormatDouble(s.t) + ">";
       });

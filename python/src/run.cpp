@@ -77,6 +77,17 @@ py::dict ResultToPython(const scenario::Scenario& s, cli::RunRecord record) {
   return d;
 }
 
+const AnyControllerConfig& ControllerNamed(const scenario::Scenario& s, const std::string& name,
+                                           const char* caller) {
+  for (const AnyControllerConfig& c : s.controllers)
+    if (ControllerName(c) == name) return c;
+  std::string names;
+  for (const AnyControllerConfig& c : s.controllers)
+    names += (names.empty() ? "" : ", ") + ControllerName(c);
+  throw py::value_error(std::string(caller) + ": no controller named '" + name + "' in " +
+                        s.source + " (controllers: " + names + ")");
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -97,19 +108,10 @@ std::vector<Flight> FlightsOf(const scenario::Scenario& s, const py::object& con
     throw py::type_error("run(controllers=...): a list of controller names or Python controllers");
   for (const py::handle item : controllers) {
     if (py::isinstance<py::str>(item)) {
-      const std::string want = item.cast<std::string>();
-      auto it = std::find_if(s.controllers.begin(), s.controllers.end(),
-                             [&](const AnyControllerConfig& c) { return ControllerName(c) == want; });
-      if (it == s.controllers.end()) {
-        std::string names;
-        for (const AnyControllerConfig& c : s.controllers)
-          names += (names.empty() ? "" : ", ") + ControllerName(c);
-        throw py::value_error("run: no controller named '" + want + "' in " + s.source +
-                              " (controllers: " + names + ")");
-      }
-      flights.push_back({*it, std::nullopt});
+      flights.push_back({ControllerNamed(s, item.cast<std::string>(), "run"), std::nullopt});
     } else {
-      flights.push_back({std::nullopt, PythonControllerConfigOf(py::reinterpret_borrow<py::object>(item))});
+      flights.push_back(
+          {std::nullopt, PythonControllerConfigOf(py::reinterpret_borrow<py::object>(item))});
     }
   }
   return flights;

@@ -1,6 +1,7 @@
 // quadsmc.Scenario and quadsmc.ScenarioError: the CLI's scenario pipeline (load, --set, check)
 // from Python, with the same validation (docs/python.md "Scenarios").
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <cmath>
 #include <sstream>
@@ -14,7 +15,9 @@ namespace {
 /// The exception type, created once with the module (a new reference kept for its lifetime).
 PyObject* g_scenario_error = nullptr;
 
-py::object NoneIfEmpty(const std::string& s) { return s.empty() ? py::none() : py::object(py::str(s)); }
+py::object NoneIfEmpty(const std::string& s) {
+  return s.empty() ? py::none() : py::object(py::str(s));
+}
 py::object NoneIfZero(std::uint32_t v) { return v == 0 ? py::none() : py::object(py::int_(v)); }
 
 [[noreturn]] void Raise(const std::string& message, py::object file, py::object line,
@@ -57,8 +60,10 @@ std::string ValueText(const py::handle& v, const std::string& key) {
     }
     return out + "]";
   }
-  throw py::type_error("Scenario.set('" + key + "', ...): a bool, int, float, str or a list of "
-                       "them, got " + py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>());
+  throw py::type_error("Scenario.set('" + key +
+                       "', ...): a bool, int, float, str or a list of "
+                       "them, got " +
+                       py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>());
 }
 
 /// Converts the table (overrides applied) and commits it when it validates: a failed set leaves
@@ -126,8 +131,8 @@ void BindScenario(py::module_& m) {
                          "(docs/scenarios.md).")
       .def_static(
           "load",
-          [](const std::string& path) {
-            return FromTable(scenario::ReadScenarioFile(path), path, "", path);
+          [](const std::filesystem::path& path) {
+            return FromTable(scenario::ReadScenarioFile(path), path.string(), "", path.string());
           },
           py::arg("path"),
           "Reads and validates a scenario file. Raises ScenarioError naming the file, line, "
@@ -168,14 +173,18 @@ void BindScenario(py::module_& m) {
           },
           py::arg("values"), py::return_value_policy::reference_internal,
           "Sets several keys ({key: value}), validated together once. Returns the scenario.")
-      .def("check", [](const PyScenario& s) { return scenario::ScenarioToToml(s.scenario); },
-           "The effective scenario as TOML text, every default filled in (`quadsmc check`).")
-      .def("copy", [](const PyScenario& s) { return PyScenario(s); }, "An independent copy.")
+      .def(
+          "check", [](const PyScenario& s) { return scenario::ScenarioToToml(s.scenario); },
+          "The effective scenario as TOML text, every default filled in (`quadsmc check`).")
+      .def(
+          "copy", [](const PyScenario& s) { return PyScenario(s); }, "An independent copy.")
       .def_property_readonly("name", [](const PyScenario& s) { return s.scenario.name; })
-      .def_property_readonly("source", [](const PyScenario& s) { return s.source; },
-                             "The file name, or the name given to from_text.")
-      .def_property_readonly("overrides", [](const PyScenario& s) { return s.overrides; },
-                             "The assignments applied so far, as --set writes them.")
+      .def_property_readonly(
+          "source", [](const PyScenario& s) { return s.source; },
+          "The file name, or the name given to from_text.")
+      .def_property_readonly(
+          "overrides", [](const PyScenario& s) { return s.overrides; },
+          "The assignments applied so far, as --set writes them.")
       .def_property_readonly(
           "controllers",
           [](const PyScenario& s) {

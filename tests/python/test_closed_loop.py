@@ -176,7 +176,8 @@ def test_python_controller_errors_propagate(paper_short):
 
 def test_controller_reset_hook_and_memory(paper_short):
     calls = []
-    ctl = quadsmc.PythonController(lambda m, r: (0.6, 0, 0, 0), name="c", reset=lambda: calls.append(1))
+    ctl = quadsmc.PythonController(lambda m, r: (0.6, 0, 0, 0), name="c",
+                                   reset=lambda: calls.append(1))
     loop = quadsmc.ClosedLoop(paper_short, ctl)
     loop.reset()
     assert len(calls) == 2  # at construction and at reset

@@ -23,11 +23,16 @@ def test_set_is_the_cli_set(cli):
     s = quadsmc.Scenario.load(str(PAPER))
     s.set("simulation.duration", 5.0).set("simulation.integrator", "rk4")
     s.set("controllers.asosmc.beta[2]", 3.5)
-    expected = run_cli(cli, "check", str(PAPER), "--set", "simulation.duration=5.0", "--set",
-                       "simulation.integrator=rk4", "--set", "controllers.asosmc.beta[2]=3.5").stdout
+    expected = run_cli(cli, "check", str(PAPER), "--set", "simulation.duration=5.0",
+                       "--set", "simulation.integrator=rk4",
+                       "--set", "controllers.asosmc.beta[2]=3.5").stdout
     assert s.check() == expected
     assert s.overrides == ["simulation.duration=5.0", "simulation.integrator=rk4",
                            "controllers.asosmc.beta[2]=3.5"]
+
+
+def test_load_takes_a_path_object():
+    assert quadsmc.Scenario.load(PAPER).check() == quadsmc.Scenario.load(str(PAPER)).check()
 
 
 def test_from_text_round_trips_the_effective_scenario():

@@ -24,8 +24,7 @@ def test_every_compiled_name_is_in_the_stub_and_back():
     compiled = {n for n in dir(_quadsmc) if not n.startswith("__")}
     assert compiled == top
     for cls, names in members.items():
-        public = {n for n in dir(getattr(_quadsmc, cls)) if not n.startswith("_") or n == "__init__"}
-        public.discard("__init__")
+        public = {n for n in dir(getattr(_quadsmc, cls)) if not n.startswith("_")}
         names = names - {"__init__"}
         if cls == "ScenarioError":
             continue  # attributes, declared as annotations
