@@ -1,8 +1,10 @@
 """ClosedLoop stepping, reset, and Python controllers flying the registered plants."""
 
 import math
-import pathlib
+import signal
 import sys
+import threading
+import time
 import tomllib
 
 import numpy as np
@@ -181,3 +183,19 @@ def test_controller_reset_hook_and_memory(paper_short):
     loop = quadsmc.ClosedLoop(paper_short, ctl)
     loop.reset()
     assert len(calls) == 2  # at construction and at reset
+
+
+def test_ctrl_c_stops_a_python_controller_flight():
+    # 12,000 samples of at least 1 ms each: 12 s unless the interrupt stops it.
+    def slow(m, r):
+        time.sleep(0.001)
+        return (0.6, 0.0, 0.0, 0.0)
+
+    timer = threading.Timer(0.3, lambda: signal.pthread_kill(threading.main_thread().ident,
+                                                              signal.SIGINT))
+    timer.start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        quadsmc.run(quadsmc.Scenario.load(str(PAPER)), [slow])
+    timer.join()
+    assert time.monotonic() - t0 < 6.0
