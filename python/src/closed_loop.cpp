@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <mutex>
+#include <type_traits>
 
 #include "bindings.hpp"
 #include "python_controller.hpp"
@@ -154,11 +155,38 @@ struct LoopOf final : Loop {
 class PyClosedLoop {
   /// Runs `fn` without the GIL, one caller at a time: a second thread using the same loop while
   /// it flies gets an error instead of a data race.
+  /// A flight whose step raised (a Python controller's exception) is left mid-step: only reset()
+  /// may use it again.
   template <class Fn>
-  auto Locked(Fn&& fn) {
+  auto Locked(Fn&& fn, bool resets = false) {
     std::unique_lock<std::mutex> lock(busy_, std::try_to_lock);
-    if (!lock.owns_lock()) throw std::runtime_error("ClosedLoop: already in use by another thread");
+    if (!lock.owns_lock())
+      throw std::runtime_error(
+          "ClosedLoop: in use (flying on another thread, or called from its own controller)");
+    if (broken_ && !resets)
+      throw std::runtime_error("ClosedLoop: the last step raised an exception; call reset()");
     py::gil_scoped_release release;
+    try {
+      if constexpr (std::is_void_v<decltype(fn())>) {
+        fn();
+        broken_ = false;
+      } else {
+        auto r = fn();
+        broken_ = false;
+        return r;
+      }
+    } catch (...) {
+      broken_ = true;
+      throw;
+    }
+  }
+  /// Reads the loop, with the GIL, while no other thread flies it.
+  template <class Fn>
+  auto Peek(Fn&& fn) const {
+    std::unique_lock<std::mutex> lock(busy_, std::try_to_lock);
+    if (!lock.owns_lock())
+      throw std::runtime_error(
+          "ClosedLoop: in use (flying on another thread, or called from its own controller)");
     return fn();
   }
 
@@ -191,7 +219,7 @@ class PyClosedLoop {
   void Reset(const py::object& initial_state) {
     InitialCondition initial = scenario_.simulation.initial;
     if (!initial_state.is_none()) initial = InitialFrom(initial_state);
-    Locked([&] { loop_->Reset(initial); });
+    Locked([&] { loop_->Reset(initial); }, /*resets=*/true);
   }
   bool Step() {
     return Locked([&] { return loop_->Step(); });
@@ -214,17 +242,26 @@ class PyClosedLoop {
     return ResultToPython(scenario_, std::move(rec));
   }
 
-  bool finished() const { return loop_->finished(); }
-  double time() const { return loop_->time(); }
+  bool finished() const {
+    return Peek([&] { return loop_->finished(); });
+  }
+  double time() const {
+    return Peek([&] { return loop_->time(); });
+  }
   py::array_t<double> state() const {
-    const std::vector<double> x = loop_->state();
+    const std::vector<double> x = Peek([&] { return loop_->state(); });
     return Array(x.data(), static_cast<py::ssize_t>(x.size()));
   }
-  SampleMeasurement measurement() const { return {loop_->time(), loop_->measurement()}; }
+  SampleMeasurement measurement() const {
+    return Peek([&] { return SampleMeasurement{loop_->time(), loop_->measurement()}; });
+  }
   py::dict last_row() const {
     const LogLayout& layout = loop_->layout();
     std::vector<double> v(static_cast<std::size_t>(layout.size()));
-    layout.Flatten(loop_->last_row(), v.data());
+    Peek([&] {
+      layout.Flatten(loop_->last_row(), v.data());
+      return 0;
+    });
     py::dict d;
     for (std::size_t i = 0; i < v.size(); ++i) d[py::str(layout.names()[i])] = v[i];
     return d;
@@ -238,7 +275,13 @@ class PyClosedLoop {
           "euler, euler_rates (3 numbers each), body_rates (3), rotor_speeds (4)");
     InitialCondition c = scenario_.simulation.initial;
     auto vec = [](const py::handle& v, const std::string& key, int n) {
-      const std::vector<double> x = v.cast<std::vector<double>>();
+      std::vector<double> x;
+      try {
+        x = v.cast<std::vector<double>>();
+      } catch (const py::cast_error&) {
+        throw py::type_error("initial_state['" + key + "']: a sequence of numbers, got " +
+                             py::repr(v).cast<std::string>());
+      }
       if (static_cast<int>(x.size()) != n)
         throw py::value_error("initial_state['" + key + "']: " + std::to_string(x.size()) +
                               " numbers, expected " + std::to_string(n));
@@ -277,7 +320,8 @@ class PyClosedLoop {
   scenario::Scenario scenario_;
   std::string law_;
   std::unique_ptr<Loop> loop_;
-  std::mutex busy_;
+  mutable std::mutex busy_;
+  bool broken_ = false;
 };
 
 }  // namespace

@@ -85,6 +85,8 @@ def test_bad_reset_and_run_until_arguments(paper_short):
     assert info.value.key == "initial.rotor_speeds"
     with pytest.raises(TypeError):
         loop.reset([0, 0, 0])
+    with pytest.raises(TypeError):
+        loop.reset({"position": "abc"})
     with pytest.raises(ValueError, match="no controller named"):
         quadsmc.ClosedLoop(paper_short, "nope")
     with pytest.raises(TypeError):
@@ -174,6 +176,24 @@ def test_python_controller_errors_propagate(paper_short):
     # A nan command is a numerical event of the flight, not an exception: it diverges.
     (r,) = quadsmc.run(paper_short, [lambda m, r: (math.nan, 0.0, 0.0, 0.0)])
     assert r.status == "diverged" and r.divergence_reason == "non_finite_state"
+
+
+def test_a_loop_whose_controller_raised_needs_a_reset(paper_short):
+    calls = [0]
+
+    def flaky(m, r):
+        calls[0] += 1
+        if calls[0] == 10:
+            raise ArithmeticError("once")
+        return (0.6, 0.0, 0.0, 0.0)
+
+    loop = quadsmc.ClosedLoop(paper_short, flaky)
+    with pytest.raises(ArithmeticError):
+        loop.run_until(1.0)
+    with pytest.raises(RuntimeError, match="reset"):
+        loop.step()
+    loop.reset()
+    assert loop.run_until(0.5) and loop.time >= 0.5
 
 
 def test_controller_reset_hook_and_memory(paper_short):

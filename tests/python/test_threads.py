@@ -106,7 +106,7 @@ def test_one_loop_refuses_a_second_thread_while_it_flies(paper):
     t = threading.Thread(target=lambda: loop.run_until(0.1))
     t.start()
     assert entered.wait(10)
-    with pytest.raises(RuntimeError, match="in use by another thread"):
+    with pytest.raises(RuntimeError, match="in use"):
         loop.step()
     release.set()
     t.join()
