@@ -10,6 +10,7 @@ packages=(
   python3 python3-matplotlib python3-numpy                            # figures and the report
   clang libclang-rt-14-dev                                            # the libFuzzer target
   libpagmo-dev libnlopt-cxx-dev                                       # quadsmc tune's optimisers
+  pybind11-dev python3-pytest                                         # the Python module, its tests
 )
 
 missing=()
