@@ -31,7 +31,7 @@ set_target_properties(quadsmc_python PROPERTIES OUTPUT_NAME _quadsmc
                       LIBRARY_OUTPUT_DIRECTORY ${quadsmc_python_package})
 target_include_directories(quadsmc_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                                                   ${PROJECT_SOURCE_DIR}/app)
-target_link_libraries(quadsmc_python PRIVATE quadsmc_sweep quadsmc_scenario quadsmc
+target_link_libraries(quadsmc_python PRIVATE quadsmc_tune quadsmc_sweep quadsmc_scenario quadsmc
                                              nlohmann_json::nlohmann_json)
 quadsmc_set_warnings(quadsmc_python)
 

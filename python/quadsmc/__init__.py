@@ -32,6 +32,7 @@ __all__ = [
     "run",
     "stability",
     "sweep",
+    "tune",
 ]
 
 
@@ -244,3 +245,24 @@ def stability(scenario: Union[Scenario, str], closed_loop: bool = True,
     dict (docs/stability.md). None keeps the CLI's default of each setting."""
     return _quadsmc._stability(_scenario(scenario), closed_loop, reaching_tolerance, delta1,
                                reduced_form, integrator, horizon)
+
+
+def tune(scenario: Union[Scenario, str], out: Optional[str] = None,
+         threads: Optional[int] = None) -> Dict[str, Any]:
+    """Tunes the gains the scenario's [tune] table frees, as ``quadsmc tune`` does
+    (docs/tuning.md), and returns tune.json as a dict.
+
+    ``out``: the output folder (tune-setup.json, tuned.toml, tune.json, <controller>/history.csv;
+    a rerun resumes it); None tunes in a temporary folder, removed after. ``threads``: None for
+    tune.threads, 0 for every core; never changes a result. The C++ runs without the GIL; unlike
+    a sweep, a tuning is not interrupted by Ctrl-C before it ends (kill it and rerun with the
+    same ``out`` to resume).
+    """
+    s = _scenario(scenario)
+    if threads is not None and (not isinstance(threads, int) or isinstance(threads, bool) or
+                                threads < 0):
+        raise ValueError(f"tune(threads={threads!r}): None or an integer >= 0 (0: every core)")
+    if out is None:
+        with tempfile.TemporaryDirectory(prefix="quadsmc-tune-") as tmp:
+            return _quadsmc._tune(s, os.path.join(tmp, "tune"), threads)
+    return _quadsmc._tune(s, str(out), threads)

@@ -1,5 +1,5 @@
-// quadsmc.sweep and quadsmc.stability: the data of summary.json and of `quadsmc stability --json`
-// (docs/python.md "Sweeps and stability"). The C++ runs without the GIL; a sweep polls Ctrl-C.
+// quadsmc.sweep, quadsmc.stability and quadsmc.tune: the data of summary.json, of `quadsmc
+// stability --json` and of tune.json (docs/python.md "Sweeps and stability"). The C++ runs without the GIL; a sweep polls Ctrl-C.
 #include <pybind11/stl.h>
 
 #include <sstream>
@@ -8,6 +8,7 @@
 #include "quadsmc/scenario/names.hpp"
 #include "quadsmc/stability/stability_analysis.hpp"
 #include "quadsmc/sweep/sweep.hpp"
+#include "quadsmc/tune/tuner.hpp"
 #include "stability_command.hpp"
 
 namespace quadsmc::python {
@@ -110,6 +111,21 @@ py::object Stability(const PyScenario& ps, bool closed_loop,
   return py::module_::import("json").attr("loads")(out.str());
 }
 
+py::object Tune(const PyScenario& ps, const std::string& out, std::optional<unsigned> threads) {
+  // The CLI's planning: the file (or text) with the same --set assignments, tune.* included.
+  const tune::TunePlan plan = ps.path ? tune::PlanTuneFile(*ps.path, ps.overrides)
+                                      : tune::PlanTune(ps.text, ps.source, ps.overrides);
+  tune::TuneOptions options;
+  options.out = out;
+  options.threads = threads;
+  tune::TuneOutcome outcome;
+  {
+    py::gil_scoped_release release;
+    outcome = tune::RunTune(plan, options);
+  }
+  return py::module_::import("json").attr("loads")(tune::TuneJson(plan, outcome));
+}
+
 }  // namespace
 
 void BindAnalysis(py::module_& m) {
@@ -117,6 +133,8 @@ void BindAnalysis(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const sweep::SweepUsageError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const tune::TuneUsageError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const scenario::IoError& e) {
       PyErr_SetString(PyExc_OSError, e.what());
@@ -128,6 +146,7 @@ void BindAnalysis(py::module_& m) {
         py::arg("reaching_tolerance") = py::none(), py::arg("delta1") = py::none(),
         py::arg("reduced_form") = py::none(), py::arg("integrator") = py::none(),
         py::arg("horizon") = py::none());
+  m.def("_tune", &Tune, py::arg("scenario"), py::arg("out"), py::arg("threads") = py::none());
 }
 
 }  // namespace quadsmc::python

@@ -94,3 +94,22 @@ def test_stability_is_the_cli_json(cli, tmp_path):
         quadsmc.stability(s, reduced_form="literal")
     with pytest.raises(quadsmc.ScenarioError):
         quadsmc.stability(s, horizon=-1.0)
+
+
+def test_tune_is_the_cli_tune_json(cli, tmp_path):
+    """quadsmc.tune returns the tune.json the CLI writes for the same file and --set keys, and
+    its tuned cost is never worse than the start's."""
+    fair = ROOT / "scenarios" / "tune-fair.toml"
+    sets = {"tune.controller": "sosmc", "tune.budget": 20, "simulation.duration": 32.0}
+    s = quadsmc.Scenario.load(fair)
+    for k, v in sets.items():
+        s = s.set(k, v)
+    got = quadsmc.tune(s, out=str(tmp_path / "py"), threads=1)
+    run_cli(cli, "tune", str(fair), "--out", str(tmp_path / "cli"), "--threads", "2",
+            *cli_sets({k: (f'"{v}"' if isinstance(v, str) else v) for k, v in sets.items()}))
+    assert got == json.loads((tmp_path / "cli" / "tune.json").read_text())
+    (c,) = got["controllers"]
+    assert c["name"] == "sosmc" and c["evaluations"] == 20
+    assert c["best"]["cost"] <= c["start"]["cost"]
+    with pytest.raises(ValueError, match="threads"):
+        quadsmc.tune(s, threads=-1)
