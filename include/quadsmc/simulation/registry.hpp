@@ -183,7 +183,7 @@ decltype(auto) WithKind(std::string_view what, std::string_view name, Fn&& fn, T
     ((T::kName == name ? (r.emplace(fn(std::type_identity<T>{})), true) : false) || ...);
     if (!r)
       throw std::invalid_argument("unknown " + std::string(what) + " '" + std::string(name) + "'");
-    return R(std::move(*r));
+    return std::move(*r);
   }
 }
 }  // namespace detail
