@@ -157,6 +157,7 @@ int Main(int argc, char** argv, bool& json) {
   plot_cmd->add_option("--python", plot_python,
                        "Python interpreter (default: found at build "
                        "time, or $QUADSMC_PYTHON)");
+  AddFormatsOption(*plot_cmd);
   plot_cmd->footer(kPlotExitCodes);
 
 #if QUADSMC_HAVE_STABILITY
@@ -220,7 +221,7 @@ int Main(int argc, char** argv, bool& json) {
                 << "quadsmc run, sweep or merge)\n";
       return kExitUsage;
     }
-    const PlotOutcome p = RunPlotStep(plot_dir, plot_python, quiet);
+    const PlotOutcome p = RunPlotStep(plot_dir, plot_python, quiet, PlotFormatsOption());
     if (!quiet || p.status != PlotOutcome::Status::kWritten)
       std::cerr << "quadsmc: " << p.message << "\n";
     switch (p.status) {

@@ -4,8 +4,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <charconv>
+#include <cstdint>
 #include <cstdlib>
+#include <fstream>
 #include <ostream>
+#include <sstream>
 #include <vector>
 
 #include "build_info.hpp"
@@ -37,7 +41,114 @@ bool Executable(const std::string& path) {
   return false;
 }
 
+namespace fs = std::filesystem;
+
+// A CSV of numbers with a header row (a run's <controller>.csv, docs/outputs.md) as row-major
+// doubles; false when a row is not `columns` numbers (the script's own reader then reports it).
+bool ParseNumericCsv(const std::string& text, std::size_t& columns, std::vector<double>& values) {
+  const std::size_t header_end = text.find('\n');
+  if (header_end == std::string::npos) return false;
+  columns = 1;
+  for (std::size_t i = 0; i < header_end; ++i) columns += text[i] == ',' ? 1 : 0;
+  values.clear();
+  values.reserve((text.size() / 12) + columns);
+  const char* p = text.data() + header_end + 1;
+  const char* const end = text.data() + text.size();
+  while (p < end) {
+    for (std::size_t c = 0; c < columns; ++c) {
+      double v = 0.0;
+      const auto [next, ec] = std::from_chars(p, end, v);
+      if (ec != std::errc()) return false;
+      values.push_back(v);
+      p = next;
+      const char want = c + 1 < columns ? ',' : '\n';
+      if (p < end && *p == '\r' && want == '\n') ++p;
+      if (p == end && want == '\n') break;
+      if (p == end || *p != want) return false;
+      ++p;
+    }
+  }
+  return true;
+}
+
+// numpy's .npy format, version 1.0: magic, a header dict padded to a multiple of 64 bytes, then
+// the little-endian float64 data in C order.
+void WriteNpy(const fs::path& path, std::size_t columns, const std::vector<double>& values) {
+  std::ostringstream dict;
+  dict << "{'descr': '<f8', 'fortran_order': False, 'shape': (" << values.size() / columns << ", "
+       << columns << "), }";
+  std::string header = dict.str();
+  const std::size_t preamble = 10;  // magic (6), version (2), header length (2)
+  header.append(64 - ((preamble + header.size() + 1) % 64), ' ');
+  header.push_back('\n');
+  std::ofstream f(path, std::ios::binary);
+  f.write("\x93NUMPY\x01\x00", 8);
+  const auto length = static_cast<std::uint16_t>(header.size());
+  const char length_le[2] = {static_cast<char>(length & 0xff), static_cast<char>(length >> 8)};
+  f.write(length_le, 2);
+  f.write(header.data(), static_cast<std::streamsize>(header.size()));
+  f.write(reinterpret_cast<const char*>(values.data()),
+          static_cast<std::streamsize>(values.size() * sizeof(double)));
+}
+
+// The .npy copies of a run folder's CSV files, in a temporary folder removed on destruction.
+class SeriesCache {
+ public:
+  explicit SeriesCache(const fs::path& outdir) {
+    std::error_code ec;
+    if (!fs::exists(outdir / "metrics.json", ec)) return;  // a sweep folder: nothing to convert
+    dir_ = fs::temp_directory_path(ec) / ("quadsmc-series-" + std::to_string(::getpid()));
+    if (ec || !fs::create_directories(dir_, ec)) {
+      dir_.clear();
+      return;
+    }
+    std::string text;
+    std::vector<double> values;
+    for (const fs::directory_entry& e : fs::directory_iterator(outdir, ec)) {
+      if (!e.is_regular_file(ec) || e.path().extension() != ".csv") continue;
+      std::ifstream in(e.path(), std::ios::binary);
+      text.resize(static_cast<std::size_t>(e.file_size(ec)));
+      in.read(text.data(), static_cast<std::streamsize>(text.size()));
+      if (!in || ec) continue;
+      std::size_t columns = 0;
+      if (ParseNumericCsv(text, columns, values) && values.size() % columns == 0)
+        WriteNpy(dir_ / (e.path().stem().string() + ".npy"), columns, values);
+    }
+  }
+  ~SeriesCache() {
+    std::error_code ec;
+    if (!dir_.empty()) fs::remove_all(dir_, ec);
+  }
+  SeriesCache(const SeriesCache&) = delete;
+  SeriesCache& operator=(const SeriesCache&) = delete;
+  const fs::path& dir() const { return dir_; }
+
+ private:
+  fs::path dir_;
+};
+
+std::string& FormatsStorage() {
+  static std::string formats;
+  return formats;
+}
+
 }  // namespace
+
+std::string CheckFigureFormats(const std::string& text) {
+  const std::string allowed = std::string("a comma-separated subset of ") + kFigureFormats +
+                              ", or none (the interactive report.html only)";
+  if (text == "none") return "";
+  std::size_t start = 0;
+  bool any = false;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string f = text.substr(start, end - start);
+    if (f != "png" && f != "pdf" && f != "svg") return "'" + text + "': expected " + allowed;
+    any = true;
+    start = end + 1;
+  }
+  return any ? "" : "'" + text + "': expected " + allowed;
+}
 
 std::string PlotPython(const std::string& python_option) {
   if (!python_option.empty()) return python_option;
@@ -52,7 +163,7 @@ std::string PlotScript() {
 }
 
 PlotOutcome RunPlotStep(const std::filesystem::path& outdir, const std::string& python_option,
-                        bool quiet) {
+                        bool quiet, const std::string& formats) {
   PlotOutcome o;
   o.python = PlotPython(python_option);
   const std::string script = PlotScript();
@@ -69,7 +180,10 @@ PlotOutcome RunPlotStep(const std::filesystem::path& outdir, const std::string& 
     o.message = "figures skipped: plotting script " + script + " not found";
     return o;
   }
+  const SeriesCache cache(outdir);
   std::vector<std::string> args = {o.python, script, outdir.string()};
+  if (!formats.empty()) args.insert(args.end(), {"--formats", formats});
+  if (!cache.dir().empty()) args.insert(args.end(), {"--series-cache", cache.dir().string()});
   if (quiet) args.emplace_back("--quiet");
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -89,11 +203,15 @@ PlotOutcome RunPlotStep(const std::filesystem::path& outdir, const std::string& 
   // A run folder gets a report as well; a sweep folder (samples.csv, summary.json) figures only.
   std::error_code ec;
   const bool report = std::filesystem::exists(outdir / "report.md", ec);
+  const bool figures = !report || (!formats.empty() && formats != "none");
   if (o.exit_code == 0) {
     o.status = PlotOutcome::Status::kWritten;
-    o.message = "figures " + std::string(report ? "and report " : "") + "written to " +
-                (outdir / "figures").string() +
-                (report ? " and " + (outdir / "report.html").string() : std::string());
+    if (report)
+      o.message = "report written to " + (outdir / "report.html").string() +
+                  (figures ? ", figures (" + formats + ") to " + (outdir / "figures").string()
+                           : std::string());
+    else
+      o.message = "figures written to " + (outdir / "figures").string();
   } else if (o.exit_code == kScriptNoMatplotlib) {
     o.status = PlotOutcome::Status::kNoMatplotlib;
     o.message = "figures skipped: '" + o.python + "' cannot import matplotlib" +
@@ -106,16 +224,30 @@ PlotOutcome RunPlotStep(const std::filesystem::path& outdir, const std::string& 
   return o;
 }
 
+void AddFormatsOption(CLI::App& command) {
+  command
+      .add_option("--formats", FormatsStorage(),
+                  std::string("static figures to draw besides report.html: a comma-separated "
+                              "subset of ") +
+                      kFigureFormats + ", or none (default: none for a run, png for a sweep)")
+      ->check(CLI::Validator(CheckFigureFormats, "FORMATS", "figure formats"));
+}
+
+const std::string& PlotFormatsOption() { return FormatsStorage(); }
+
 void AddPlotOptions(CLI::App& command, bool& no_plot, std::string& python) {
-  command.add_flag("--no-plot", no_plot, "do not draw figures");
-  command.add_option("--python", python, "Python interpreter for the figures");
+  command.add_flag("--no-plot", no_plot, "write neither report.html nor figures");
+  command.add_option("--python", python, "Python interpreter for the report and the figures");
+  AddFormatsOption(command);
 }
 
 std::string PlotOutputFolder(const std::filesystem::path& outdir, bool enabled,
                              const std::string& python_option, bool quiet, bool json,
-                             std::ostream& err) {
+                             std::ostream& err, const std::string& scenario_formats) {
   if (!enabled) return "disabled";
-  const PlotOutcome p = RunPlotStep(outdir, python_option, quiet || json);
+  const std::string& formats =
+      PlotFormatsOption().empty() ? scenario_formats : PlotFormatsOption();
+  const PlotOutcome p = RunPlotStep(outdir, python_option, quiet || json, formats);
   if (!quiet || p.status == PlotOutcome::Status::kFailed) err << "quadsmc: " << p.message << "\n";
   switch (p.status) {
     case PlotOutcome::Status::kWritten:

@@ -8,6 +8,7 @@ no timestamps, so two renders of the same output folder are byte-identical.
 from __future__ import annotations
 
 import math
+import multiprocessing
 import os
 import re
 from dataclasses import dataclass, field
@@ -23,6 +24,7 @@ from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 import claims  # noqa: E402
+import decimate  # noqa: E402
 import figure_catalog  # noqa: E402
 import outdir_io  # noqa: E402
 import plot_style  # noqa: E402
@@ -98,22 +100,16 @@ def envelope(t: np.ndarray, y: np.ndarray, max_points: int = MAX_POINTS):
     """(t, y) reduced to the min and max of each bin, in time order, when longer than max_points.
 
     Each bin contributes its minimum and its maximum sample (in the order they occur), so the
-    drawn band of a chattering signal and every extremum are exact.
+    drawn band of a chattering signal and every extremum are exact. A bin with no finite sample
+    keeps its first one, so matplotlib breaks the line there.
     """
     n = t.size
     if n <= max_points:
         return t, y
-    bins = max_points // 2
-    edges = np.linspace(0, n, bins + 1).astype(np.int64)
-    y_safe = np.where(np.isfinite(y), y, 0.0)
-    idx = []
-    for a, b in zip(edges[:-1], edges[1:]):
-        if b <= a:
-            continue
-        seg = y_safe[a:b]
-        i_min, i_max = a + int(np.argmin(seg)), a + int(np.argmax(seg))
-        idx.extend(sorted({i_min, i_max}))
-    idx = np.asarray(idx, dtype=np.int64)
+    edges = np.unique(np.linspace(0, n, max_points // 2 + 1).astype(np.int64))
+    first, second, empty = decimate.minmax_indices(y, edges)
+    first = np.where(empty, edges[:-1], first)
+    idx = np.unique(np.concatenate((first, second[~empty])))
     return t[idx], y[idx]
 
 
@@ -603,6 +599,54 @@ def save_figures(entries, draw, directory: str, formats) -> list:
     return written
 
 
-def write_figures(plot: Plot, directory: str, formats=FORMATS) -> list:
-    """Draws every figure of a run and saves it in each format; returns the paths written."""
-    return save_figures(FIGURES, lambda spec: render(spec, plot), directory, formats)
+# The Plot the worker processes draw: set before they fork, so each inherits it without
+# pickling the time series.
+_FORKED_PLOT = None
+# Heaviest first, so the last figure to start is a light one and the workers finish together.
+_DRAW_ORDER = ("fig6_inputs", "asosmc_mu", "fig4_states", "sliding_variables",
+               "fig5_attitude_errors", "input_spectra", "fig3_trajectory_3d", "metrics_chart")
+
+
+def _draw_in_worker(job):
+    name, directory, formats = job
+    entry = next(e for e in FIGURES if e.name == name)
+    return name, save_figures([entry], lambda spec: render(spec, _FORKED_PLOT), directory,
+                              formats)
+
+
+def write_figures(plot: Plot, directory: str, formats=FORMATS, progress=None,
+                  workers: int | None = None) -> list:
+    """Draws every figure of a run and saves it in each format; returns the paths written.
+
+    The figures are drawn in `workers` forked processes (default: one per CPU, at most one per
+    figure); each figure's bytes depend on the data alone, so the parallel drawing writes the
+    same files as a serial one. progress(text): told of the stage and of each figure done.
+    """
+    names = [n for n in _DRAW_ORDER if any(e.name == n for e in FIGURES)]
+    names += [e.name for e in FIGURES if e.name not in names]
+    if workers is None:
+        workers = min(len(names), os.cpu_count() or 1)
+    if progress:
+        progress(f"drawing {len(names)} figures ({','.join(formats)}) in {workers} "
+                 f"process{'es' if workers > 1 else ''} into {directory}")
+    done = {}
+    if workers <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+        for k, name in enumerate(names):
+            done[name] = save_figures([e for e in FIGURES if e.name == name],
+                                      lambda spec: render(spec, plot), directory, formats)
+            if progress:
+                progress(f"  {name} ({k + 1}/{len(names)})")
+    else:
+        global _FORKED_PLOT
+        _FORKED_PLOT = plot
+        os.makedirs(directory, exist_ok=True)
+        try:
+            with multiprocessing.get_context("fork").Pool(workers) as pool:
+                jobs = [(n, directory, tuple(formats)) for n in names]
+                for k, (name, paths) in enumerate(pool.imap_unordered(_draw_in_worker, jobs)):
+                    done[name] = paths
+                    if progress:
+                        progress(f"  {name} ({k + 1}/{len(names)})")
+        finally:
+            _FORKED_PLOT = None
+    return [p for e in FIGURES for p in done[e.name]]

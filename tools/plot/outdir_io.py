@@ -110,15 +110,22 @@ def csv_path(outdir: str, controller: str) -> str:
     return os.path.join(outdir, f"{controller}.csv")
 
 
-def load_series(path: str):
+def load_series(path: str, cache_dir: str | None = None):
     """One controller's CSV as {column name: 1-D float array}; numpy is imported here only.
 
     Every column of CSV_COLUMNS must be present (a controller's own columns are kept). A CSV with a header
     and no rows (a run that diverged at once) gives empty arrays. Non-finite values are kept
-    as they are; plotting masks them.
+    as they are; plotting masks them. cache_dir: a folder with <stem>.npy, the same numbers in
+    binary (written by the CLI, app/plot_step.cpp), read instead of parsing the text when it
+    has the header's column count.
     """
     import numpy as np
 
+    cached = None
+    if cache_dir is not None:
+        npy = os.path.join(cache_dir, os.path.splitext(os.path.basename(path))[0] + ".npy")
+        if os.path.exists(npy):
+            cached = npy
     try:
         with open(path, encoding="ascii", newline="") as f:
             header = next(csv.reader([f.readline()]), [])
@@ -131,9 +138,11 @@ def load_series(path: str):
                     f"{path}: missing column(s) {', '.join(missing)}; expected the columns of "
                     "docs/outputs.md")
             try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", UserWarning)  # "no data": header only
-                    data = np.loadtxt(f, delimiter=",", dtype=np.float64, ndmin=2)
+                data = np.load(cached) if cached is not None else None
+                if data is None or data.ndim != 2 or data.shape[1] != len(header):
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore", UserWarning)  # "no data": header only
+                        data = np.loadtxt(f, delimiter=",", dtype=np.float64, ndmin=2)
             except ValueError as e:
                 raise InputError(f"{path}: malformed numeric data: {e}") from e
     except FileNotFoundError as e:

@@ -1,19 +1,20 @@
 #!/usr/bin/python3
 """Draw the figures (and the reproduction report) of one quadsmc output folder.
 
-usage: quadsmc_plot.py OUTDIR [--formats png,pdf,svg] [--zoom T0,T1] [--no-report] [--quiet]
+usage: quadsmc_plot.py OUTDIR [--formats png,pdf,svg|none] [--zoom T0,T1] [--no-report] [--quiet]
 
-A `quadsmc run` folder (metrics.json): OUTDIR/figures/<figure>.<format> (default: every format)
-and OUTDIR/report.md, OUTDIR/report.html. A `quadsmc sweep` or `merge` folder (samples.csv and
-summary.json, no metrics.json): OUTDIR/figures/sweep_*.<format> (default: png; no report;
-sweep_figures.py).
+A `quadsmc run` folder (metrics.json): OUTDIR/report.html (interactive: the time series with the
+charting library inlined, interactive.py) and OUTDIR/report.md; static figures
+OUTDIR/figures/<figure>.<format> only for the formats asked (default none), drawn in parallel
+processes. A `quadsmc sweep` or `merge` folder (samples.csv and summary.json, no metrics.json):
+OUTDIR/figures/sweep_*.<format> (default: png; no report; sweep_figures.py).
 
 Exit codes:
-  0  figures and report written
+  0  report (and the figures asked for) written
   1  unexpected failure (an I/O error writing the outputs, a bug)
   2  usage error, or OUTDIR's files missing or malformed (the message names file and field)
-  4  matplotlib or numpy cannot be imported by this interpreter: the report was still written,
-     without figures (install python3-matplotlib, or run the script with another interpreter)
+  4  numpy (or, for figures, matplotlib) cannot be imported by this interpreter: the report was
+     still written, without what needs them (install python3-numpy python3-matplotlib)
 """
 
 from __future__ import annotations
@@ -42,11 +43,14 @@ class UsageError(Exception):
 
 
 def parse_formats(text: str) -> tuple:
+    """The formats of --formats in a fixed order; "none" is the empty tuple."""
+    if text.strip().lower() == "none":
+        return ()
     formats = tuple(f.strip().lower() for f in text.split(",") if f.strip())
     bad = [f for f in formats if f not in ALL_FORMATS]
     if not formats or bad:
         raise UsageError(f"--formats = {text!r}: expected a comma-separated subset of "
-                         f"{','.join(ALL_FORMATS)}")
+                         f"{','.join(ALL_FORMATS)}, or none")
     return tuple(f for f in ALL_FORMATS if f in formats)  # fixed order, no duplicates
 
 
@@ -102,13 +106,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("outdir", metavar="OUTDIR",
                    help="output folder of `quadsmc run`, or of `quadsmc sweep` / `merge`")
     p.add_argument("--formats", default=None,
-                   help="comma-separated figure formats (default: png,pdf,svg for a run, png "
-                        "for a sweep)")
+                   help="static figures: a comma-separated subset of png,pdf,svg, or none "
+                        "(default: none for a run, whose report.html is interactive; png for a "
+                        "sweep)")
     p.add_argument("--zoom", default=None, metavar="T0,T1",
                    help="fig6 zoom window [s] (default: the disturbance onset + 2 s, 30,32 for "
                         "the paper)")
     p.add_argument("--no-report", action="store_true", help="figures only")
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    p.add_argument("--no-summary", action="store_true",
+                   help="no closing lines on stdout (the CLI prints its own); progress stays")
+    p.add_argument("--series-cache", default=None, metavar="DIR",
+                   help="folder of <controller>.npy copies of the CSV files (the CLI writes "
+                        "them: binary reads much faster than text)")
     return p
 
 
@@ -139,6 +149,58 @@ def run_sweep(args, outdir: str) -> int:
     return EXIT_OK
 
 
+class Progress:
+    """One line per stage on stderr while a slow stage runs; silent with --quiet."""
+
+    def __init__(self, quiet: bool):
+        self.quiet = quiet
+
+    def __call__(self, text: str):
+        if not self.quiet:
+            print(f"quadsmc_plot: {text}", file=sys.stderr, flush=True)
+
+
+def load_runs(outdir: str, metrics: dict, cache_dir):
+    """[{name, law, status, diverged, divergence_time, color, dash, series, record}] and the
+    notes on missing CSV files; series None where the CSV is absent."""
+    from plot_style import assign_styles
+
+    styles = assign_styles([(r["controller"], r["law"]) for r in metrics["runs"]])
+    runs, notes = [], []
+    for r in metrics["runs"]:
+        path = outdir_io.csv_path(outdir, r["controller"])
+        series = None
+        if os.path.exists(path):
+            series = outdir_io.load_series(path, cache_dir)
+        else:
+            notes.append(f"{os.path.basename(path)} not found: {r['controller']} is missing "
+                         "from the time-series figures")
+        div = r.get("divergence")
+        t_div = outdir_io.number_or_none(div.get("time")) if isinstance(div, dict) else None
+        if t_div is None and r["status"] != "completed":
+            t_div = outdir_io.number_or_none(r.get("end_time"))
+        style = styles[r["controller"]]
+        runs.append({"name": r["controller"], "law": r["law"], "status": r["status"],
+                     "diverged": r["status"] != "completed", "divergence_time": t_div,
+                     "style": style, "color": style.color, "dash": list(style.dashes),
+                     "series": series, "record": r})
+    return runs, notes
+
+
+def interactive_block(runs: list, onset, zoom, duration):
+    """The report's interactive section, or a pointer saying why it is missing."""
+    import interactive
+
+    try:
+        section = interactive.section_html(interactive.payload(runs, onset, zoom, duration))
+    except interactive.MissingLibrary as e:
+        print(f"quadsmc_plot: warning: report.html has no interactive plots: {e}",
+              file=sys.stderr)
+        return report.Interactive(None, f"The interactive plots are missing: {e}.")
+    return report.Interactive(section, "The interactive time series are in report.html (open "
+                                       "it in a browser).")
+
+
 def run(argv) -> int:
     args = build_parser().parse_args(argv)  # exits with 2 on a usage error
     outdir = args.outdir
@@ -146,7 +208,9 @@ def run(argv) -> int:
         raise UsageError(f"OUTDIR = {outdir!r}: not a directory")
     if outdir_io.is_sweep_folder(outdir):
         return run_sweep(args, outdir)
-    formats = parse_formats(args.formats or ",".join(ALL_FORMATS))
+    # A run folder's default is report.html alone: matplotlib is imported only for figures.
+    formats = parse_formats(args.formats) if args.formats is not None else ()
+    progress = Progress(args.quiet)
     metrics = outdir_io.load_metrics(outdir)
     manifest = outdir_io.load_manifest(outdir)
     duration = outdir_io.number_or_none(metrics.get("duration"))
@@ -161,7 +225,7 @@ def run(argv) -> int:
     figure_specs = [(e.name, e.caption) for e in figure_catalog.CATALOG]
 
     try:
-        import figures  # imports numpy and matplotlib
+        import numpy  # noqa: F401  (the time series, the decimation, the window metrics)
     except ImportError as e:
         note = missing_plotting_library(e)
         if not args.no_report:
@@ -169,43 +233,44 @@ def run(argv) -> int:
         print(f"quadsmc_plot: {note}", file=sys.stderr)
         return EXIT_NO_MATPLOTLIB
 
-    from plot_style import assign_styles
-
-    styles = assign_styles([(r["controller"], r["law"]) for r in metrics["runs"]])
-    runs, notes = [], []
-    for r in metrics["runs"]:
-        path = outdir_io.csv_path(outdir, r["controller"])
-        series = None
-        if os.path.exists(path):
-            series = outdir_io.load_series(path)
-        else:
-            notes.append(f"{os.path.basename(path)} not found: {r['controller']} is missing "
-                         "from the time-series figures")
-        div = r.get("divergence")
-        t_div = outdir_io.number_or_none(div.get("time")) if isinstance(div, dict) else None
-        if t_div is None and r["status"] != "completed":
-            t_div = outdir_io.number_or_none(r.get("end_time"))
-        runs.append(figures.RunData(r["controller"], r["law"], r["status"], t_div,
-                                    styles[r["controller"]], series, r))
-    windows = {r["controller"]: {w["name"]: w for w in r.get("windows", []) or []
-                                 if isinstance(w, dict) and isinstance(w.get("name"), str)}
-               for r in metrics["runs"]}
-    cutoff = hf_cutoff(manifest)
-    plot = figures.Plot(runs, onset, zoom, cutoff, duration, windows)
-    written = figures.write_figures(plot, os.path.join(outdir, "figures"), formats)
+    runs, notes = load_runs(outdir, metrics, args.series_cache)
     for note in notes:
         print(f"quadsmc_plot: warning: {note}", file=sys.stderr)
+    written = []
+    code = EXIT_OK
+    if formats:
+        try:
+            import figures  # imports matplotlib
+        except ImportError as e:
+            note = missing_plotting_library(e)
+            print(f"quadsmc_plot: {note}", file=sys.stderr)
+            notes.append(note)
+            code = EXIT_NO_MATPLOTLIB
+        else:
+            plot = figures.Plot(
+                [figures.RunData(r["name"], r["law"], r["status"], r["divergence_time"],
+                                 r["style"], r["series"], r["record"]) for r in runs],
+                onset, zoom, hf_cutoff(manifest), duration,
+                {r["controller"]: {w["name"]: w for w in r.get("windows", []) or []
+                                   if isinstance(w, dict) and isinstance(w.get("name"), str)}
+                 for r in metrics["runs"]})
+            directory = os.path.join(outdir, "figures")
+            written += figures.write_figures(plot, directory, formats, progress=progress)
     if not args.no_report:
-        chattering = chattering_metrics({r.name: r.series for r in runs}, zoom, cutoff)
+        cutoff = hf_cutoff(manifest)
+        chattering = chattering_metrics({r["name"]: r["series"] for r in runs}, zoom, cutoff)
         written += report.write_report(outdir, metrics, manifest, figure_specs, notes=notes,
-                                       chattering=chattering)
-    if not args.quiet:
-        n = len(figure_catalog.CATALOG)
-        print(f"figures: {os.path.join(outdir, 'figures')} ({n} figures x {len(formats)} "
-              f"formats: {','.join(formats)})")
+                                       chattering=chattering,
+                                       interactive=interactive_block(runs, onset, zoom,
+                                                                     duration))
+    if not args.quiet and not args.no_summary:
+        if formats and code == EXIT_OK:
+            n = len(figure_catalog.CATALOG)
+            print(f"figures: {os.path.join(outdir, 'figures')} ({n} figures x {len(formats)} "
+                  f"formats: {','.join(formats)})")
         if not args.no_report:
             print(f"report:  {os.path.join(outdir, 'report.html')} and report.md")
-    return EXIT_OK
+    return code
 
 
 def main(argv=None) -> int:

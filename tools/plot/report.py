@@ -1,9 +1,12 @@
 """report.md and a self-contained report.html for one quadsmc output folder (standard library).
 
 Both documents are rendered from the same list of blocks (heading, paragraph, table, figure,
-preformatted text), so they always say the same thing. The HTML embeds the figures as base64
-data URIs and loads nothing from elsewhere: it opens offline. Nothing time-dependent is
-written, so the report of a given output folder is byte-identical from run to run.
+preformatted text), so they always say the same thing; the HTML adds the interactive time
+series (interactive.py) where the Markdown points to it. They open on the answer: the claims'
+verdicts, which controller diverged and when, and the ranking; the settings come last. The
+HTML embeds the static figures (when drawn) as base64 data URIs and the charting library inline,
+and loads nothing from elsewhere: it opens offline. Nothing time-dependent is written, so the
+report of a given output folder is byte-identical from run to run.
 """
 
 from __future__ import annotations
@@ -64,6 +67,18 @@ class Pre:
     text: str
 
 
+@dataclass(frozen=True)
+class Section:
+    id: str  # the HTML element's id (the browser test finds the verdicts by it)
+    blocks: tuple
+
+
+@dataclass(frozen=True)
+class Interactive:
+    html: str | None  # the interactive section (interactive.section_html); None: not written
+    note: str  # what the Markdown says in its place
+
+
 def fmt(value, digits: int = 3) -> str:
     v = outdir_io.number_or_none(value)
     return "–" if v is None else f"{v:.{digits}g}"
@@ -74,8 +89,15 @@ def _md_cell(text: str) -> str:
 
 
 def to_markdown(blocks: list) -> str:
+    return "\n".join(_markdown_lines(blocks))
+
+
+def _markdown_lines(blocks) -> list:
     out = []
     for b in blocks:
+        if isinstance(b, Section):
+            out += _markdown_lines(b.blocks)
+            continue
         if isinstance(b, Heading):
             out.append("#" * b.level + " " + b.text)
         elif isinstance(b, Para):
@@ -93,8 +115,10 @@ def to_markdown(blocks: list) -> str:
                 out.append(f"*{b.name}*: not drawn (see the message of the plot step).")
         elif isinstance(b, Pre):
             out.append("```\n" + b.text.rstrip("\n") + "\n```")
+        elif isinstance(b, Interactive):
+            out.append(b.note)
         out.append("")
-    return "\n".join(out)
+    return out
 
 
 def _inline_html(text: str) -> str:
@@ -110,8 +134,11 @@ def _data_uri(path: str) -> str:
 
 
 CSS = """
-body { font-family: "DejaVu Sans", Arial, sans-serif; max-width: 72em; margin: 2em auto;
-       padding: 0 1em; color: #222; line-height: 1.4; }
+body { font-family: "DejaVu Sans", Arial, sans-serif; max-width: 80em; margin: 1em auto;
+       padding: 0 1em; color: #222; line-height: 1.35; }
+h1 { font-size: 1.4em; margin: 0.3em 0; }
+h2 { font-size: 1.2em; margin: 1.2em 0 0.4em 0; }
+#answer table { font-size: 0.85em; }
 table { border-collapse: collapse; margin: 0.6em 0 1.2em 0; font-size: 0.9em; }
 th, td { border: 1px solid #bbb; padding: 0.25em 0.5em; vertical-align: top; }
 th { background: #f0f0f0; }
@@ -129,9 +156,19 @@ pre { background: #f6f6f6; padding: 0.6em; overflow-x: auto; }
 
 def to_html(blocks: list, title: str) -> str:
     out = ["<!DOCTYPE html>", '<html lang="en">', "<head>", '<meta charset="utf-8">',
+           '<meta name="viewport" content="width=device-width, initial-scale=1">',
            f"<title>{html.escape(title)}</title>", f"<style>{CSS}</style>", "</head>", "<body>"]
+    out += _html_lines(blocks)
+    out += ["</body>", "</html>", ""]
+    return "\n".join(out)
+
+
+def _html_lines(blocks) -> list:
+    out = []
     for b in blocks:
-        if isinstance(b, Heading):
+        if isinstance(b, Section):
+            out += [f'<section id="{b.id}">'] + _html_lines(b.blocks) + ["</section>"]
+        elif isinstance(b, Heading):
             out.append(f"<h{b.level}>{_inline_html(b.text)}</h{b.level}>")
         elif isinstance(b, Para):
             out.append(f"<p>{_inline_html(b.text)}</p>")
@@ -164,8 +201,9 @@ def to_html(blocks: list, title: str) -> str:
             out.append("</figure>")
         elif isinstance(b, Pre):
             out.append(f"<pre>{html.escape(b.text)}</pre>")
-    out += ["</body>", "</html>", ""]
-    return "\n".join(out)
+        elif isinstance(b, Interactive):
+            out.append(b.html if b.html is not None else f"<p>{_inline_html(b.note)}</p>")
+    return out
 
 
 # ---------------------------------------------------------------------------------------------
@@ -255,7 +293,7 @@ def claims_blocks(claim_list: list) -> list:
               for v in (claims_mod.REPRODUCED, claims_mod.NOT_REPRODUCED,
                         claims_mod.NOT_APPLICABLE)}
     summary = ", ".join(f"{n} {v}" for v, n in counts.items())
-    return [Heading(2, "Claims of the paper"),
+    return [Heading(2, "Claims of the paper: the rules"),
             Para(f"The paper's conclusions (Section 5 and Conclusions), each judged by the rule "
                  f"shown on this run's metrics.json ({summary})."),
             Table(("#", "claim (paper)", "rule", "verdict", "evidence"), rows)]
@@ -441,33 +479,54 @@ def ranking_rows(metrics: dict) -> tuple:
     return wname, tuple(rows)
 
 
-def ranking_blocks(metrics: dict) -> list:
-    wname, rows = ranking_rows(metrics)
-    return [Heading(2, "Ranking"),
-            Para(f"Window {wname}: the RMS of the position error vector (x, y, z) ranks the "
-                 "controllers that completed it, the attitude error vector breaks ties; "
-                 "controllers that diverged come last."),
-            Table(("rank", "controller", "law", "position RMS [m]", "attitude RMS [rad]",
-                   "status"), rows, "lllrrl")]
+def divergence_blocks(metrics: dict) -> list:
+    """One line per controller that diverged: when and why; or that every run completed."""
+    failed = [r for r in metrics["runs"] if r.get("status") != "completed"]
+    if not failed:
+        return [Para(f"**Every controller completed the run** ({len(metrics['runs'])}).")]
+    return [Para("**Diverged:** " + "; ".join(f"`{r['controller']}` ({r['law']}): "
+                                                f"{_run_status(r)}" for r in failed) + ".")]
+
+
+def answer_blocks(metrics: dict, claim_list: list) -> list:
+    """The first screen: the verdicts, the divergences and the ranking."""
+    counts = [(v, sum(c.verdict == v for c in claim_list))
+              for v in (claims_mod.REPRODUCED, claims_mod.NOT_REPRODUCED,
+                        claims_mod.NOT_APPLICABLE)]
+    summary = ", ".join(f"**{n} {v}**" for v, n in counts if n)
+    rows = tuple((c.key, f"{c.statement} ({c.source})", f"**{c.verdict}**", c.evidence)
+                 for c in claim_list)
+    wname, ranking = ranking_rows(metrics)
+    return ([Heading(2, f"Claims of the paper: {summary}")]
+            + divergence_blocks(metrics)
+            + [Table(("#", "claim (paper)", "verdict", "evidence"), rows),
+               Para(f"**Ranking** (window {wname}: RMS of the position error vector; the "
+                    "attitude error breaks ties; diverged runs last):"),
+               Table(("rank", "controller", "law", "position RMS [m]", "attitude RMS [rad]",
+                      "status"), ranking, "lllrrl")])
 
 
 def build_blocks(metrics: dict, manifest: dict, figure_specs, figures_dir: str,
-                 report_dir: str, notes=(), chattering=None) -> list:
+                 report_dir: str, notes=(), chattering=None, interactive=None) -> list:
+    """interactive: the Interactive block (None: the Markdown's pointer alone)."""
     name = metrics.get("scenario") or manifest.get("scenario_name") or "?"
-    blocks = [Heading(1, f"quadsmc reproduction report: {name}"),
-              Para(f"Reproduction of {PAPER}, from the outputs of `quadsmc run` in this folder "
-                   "(metrics.json, manifest.json and the per-controller CSV files). Written by "
-                   "tools/plot/quadsmc_plot.py; the rules behind the verdicts are in "
-                   "tools/plot/claims.py.")]
+    claim_list = claims_mod.evaluate_claims(metrics, chattering)
+    blocks = [Heading(1, f"quadsmc reproduction report: {name}")]
     for note in notes:
         blocks.append(Para(f"**Note:** {note}"))
-    blocks += scenario_blocks(metrics, manifest)
-    blocks += options_blocks(manifest)
-    blocks += claims_blocks(claims_mod.evaluate_claims(metrics, chattering))
-    blocks += ranking_blocks(metrics)
+    blocks.append(Section("answer", tuple(answer_blocks(metrics, claim_list))))
+    blocks.append(interactive or Interactive(
+        None, "The interactive time series are in report.html (open it in a browser)."))
+    blocks += claims_blocks(claim_list)
     blocks += metrics_blocks(metrics)
     blocks += chattering_blocks(chattering)
     blocks += figure_blocks(figure_specs, figures_dir, report_dir)
+    blocks += scenario_blocks(metrics, manifest)
+    blocks += options_blocks(manifest)
+    blocks.append(Para(f"Reproduction of {PAPER}, from the outputs of `quadsmc run` in this "
+                       "folder (metrics.json, manifest.json and the per-controller CSV files). "
+                       "Written by tools/plot/quadsmc_plot.py; the rules behind the verdicts "
+                       "are in tools/plot/claims.py."))
     blocks += appendix_blocks(manifest)
     return blocks
 
@@ -484,15 +543,16 @@ def _write_atomic(path: str, text: str):
 
 
 def write_report(outdir: str, metrics: dict, manifest: dict, figure_specs, notes=(),
-                 chattering=None) -> list:
+                 chattering=None, interactive=None) -> list:
     """Writes OUTDIR/report.md and OUTDIR/report.html; returns their paths.
 
     figure_specs: [(name, caption)] in display order; figures are taken from OUTDIR/figures.
     chattering: fig6's zoomed-window input metrics from the CSV (claims.claim_chattering).
+    interactive: the Interactive block of report.html (None: a pointer alone).
     """
     figures_dir = os.path.join(outdir, "figures")
     blocks = build_blocks(metrics, manifest, figure_specs, figures_dir, outdir, notes,
-                          chattering)
+                          chattering, interactive)
     name = metrics.get("scenario") or manifest.get("scenario_name") or "?"
     md_path = os.path.join(outdir, "report.md")
     html_path = os.path.join(outdir, "report.html")
