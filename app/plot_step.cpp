@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "build_info.hpp"
+#include "quadsmc/scenario/scenario.hpp"
 
 extern char** environ;
 
@@ -135,19 +136,8 @@ std::string& FormatsStorage() {
 }  // namespace
 
 std::string CheckFigureFormats(const std::string& text) {
-  const std::string allowed = std::string("a comma-separated subset of ") + kFigureFormats +
-                              ", or none (the interactive report.html only)";
-  if (text == "none") return "";
-  std::size_t start = 0;
-  bool any = false;
-  while (start <= text.size()) {
-    const std::size_t end = std::min(text.find(',', start), text.size());
-    const std::string f = text.substr(start, end - start);
-    if (f != "png" && f != "pdf" && f != "svg") return "'" + text + "': expected " + allowed;
-    any = true;
-    start = end + 1;
-  }
-  return any ? "" : "'" + text + "': expected " + allowed;
+  if (scenario::IsFigureFormatList(text)) return "";
+  return "'" + text + "': expected " + scenario::kFigureFormatsAllowed;
 }
 
 std::string PlotPython(const std::string& python_option) {
@@ -227,10 +217,11 @@ PlotOutcome RunPlotStep(const std::filesystem::path& outdir, const std::string& 
 void AddFormatsOption(CLI::App& command) {
   command
       .add_option("--formats", FormatsStorage(),
-                  std::string("static figures to draw besides report.html: a comma-separated "
-                              "subset of ") +
-                      kFigureFormats + ", or none (default: none for a run, png for a sweep)")
-      ->check(CLI::Validator(CheckFigureFormats, "FORMATS", "figure formats"));
+                  "static figures besides report.html: png, pdf, svg, a comma-separated list "
+                  "of them, or none (default: [output] formats, none, for a run; png for a "
+                  "sweep)")
+      ->check(CLI::Validator(CheckFigureFormats, "FORMATS", "figure formats"))
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
 }
 
 const std::string& PlotFormatsOption() { return FormatsStorage(); }

@@ -32,11 +32,8 @@ std::string PlotPython(const std::string& python_option);
 /// The plotting script: $QUADSMC_PLOT_SCRIPT, else the configure-time path.
 std::string PlotScript();
 
-/// The static figure formats allowed by --formats and `[output] formats`: a comma-separated
-/// subset of these, or "none" (the interactive report.html only).
-inline constexpr const char* kFigureFormats = "png,pdf,svg";
-
-/// "" when `text` is a valid --formats value (see kFigureFormats), else why it is not.
+/// "" when `text` is a valid --formats value (scenario::IsFigureFormatList, as `[output]
+/// formats`), else why it is not.
 std::string CheckFigureFormats(const std::string& text);
 
 /// Runs `PYTHON SCRIPT OUTDIR [--formats F] [--quiet]` (no shell) and classifies the result.

@@ -425,8 +425,9 @@ int RunCommand(const RunOptions& options, std::ostream& out, std::ostream& err) 
     out << ComparisonTable(s, runs) << "\noutputs written to " << dir.string() << "/\n";
     out.flush();
   }
-  const std::string plot_state = PlotOutputFolder(dir, !options.no_plot && s.output.plot,
-                                                  options.python, options.quiet, options.json, err);
+  const std::string plot_state =
+      PlotOutputFolder(dir, !options.no_plot && s.output.plot, options.python, options.quiet,
+                       options.json, err, s.output.formats);
   if (options.json) {
     json j;
     j["scenario"] = s.name;

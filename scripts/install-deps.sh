@@ -9,7 +9,12 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev                          # tests and benchmarks
   python3 python3-matplotlib python3-numpy                            # figures and the report
   clang libclang-rt-14-dev                                            # the libFuzzer target
+  chromium                                                            # report.html's browser test
 )
+# node and npm install the charting library of report.html (tools/report/package-lock.json).
+# NodeSource's nodejs bundles npm and conflicts with Debian's npm: take Debian's only when no
+# npm is on PATH.
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -18,12 +23,22 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: every package is present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The npm packages of tools/report (uPlot, inlined into report.html; playwright-core, the browser
+# test's driver), exactly as the lockfile pins them. A stamp of the lockfile skips the step when
+# node_modules already matches it.
+report_dir="$(cd "$(dirname "$0")/.." && pwd)/tools/report"
+stamp="$report_dir/node_modules/.quadsmc-lock"
+if ! cmp -s "$report_dir/package-lock.json" "$stamp"; then
+  echo "install-deps: npm ci in tools/report"
+  npm ci --prefix "$report_dir" --no-audit --no-fund --loglevel=error
+  cp "$report_dir/package-lock.json" "$stamp"
+fi

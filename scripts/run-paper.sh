@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build (Release), run the paper's comparison.
-# Writes out/paper/ (CSV time series, metrics, manifest, figures, report.html).
-# Extra arguments go to `quadsmc run` (e.g. --no-plot, --out DIR).
+# Writes out/paper/ (CSV time series, metrics, manifest, the interactive report.html, report.md and
+# the PNG figures in out/paper/figures/). Extra arguments go to `quadsmc run` (e.g. --no-plot,
+# --out DIR, --formats png,pdf,svg: the last --formats wins).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,7 +14,7 @@ cmake --build --preset release --target quadsmc_cli
 # as docs/model.md §12 predicts), so the job itself succeeded: say so and exit 0. Any other failure
 # (exit 1 or 2: nothing or not everything written) is the job's failure.
 status=0
-./build/release/app/quadsmc run scenarios/paper.toml "$@" || status=$?
+./build/release/app/quadsmc run scenarios/paper.toml --formats png "$@" || status=$?
 if [ "$status" -eq 3 ]; then
   echo "run-paper: a flight diverged (reported above, its data kept): a result of the comparison," \
        "not a failure of the job; the outputs are complete."

@@ -371,6 +371,18 @@ std::string KeyPathOfField(const Scenario& s, const std::string& field) {
 
 }  // namespace
 
+bool IsFigureFormatList(std::string_view text) {
+  if (text == "none") return true;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string_view f = text.substr(start, end - start);
+    if (f != "png" && f != "pdf" && f != "svg") return false;
+    if (end == text.size()) return true;
+    start = end + 1;
+  }
+}
+
 std::filesystem::path Scenario::OutputDirectory() const {
   return output.directory.empty() ? std::filesystem::path("out") / name
                                   : std::filesystem::path(output.directory);
@@ -519,7 +531,9 @@ Scenario ScenarioFromTable(const toml::table& table, std::string_view source_nam
     Reader r = root.Sub("output");
     using O = OutputOptions;
     r.Fields(s.output, Field{"directory", &O::directory}, Field{"csv", &O::csv},
-             Field{"plot", &O::plot});
+             Field{"plot", &O::plot}, Field{"formats", &O::formats});
+    if (!IsFigureFormatList(s.output.formats))
+      r.FailAt(r.table().get("formats"), "formats", kFigureFormatsAllowed);
     sim.log_every = static_cast<int>(r.Integer("log_every", sim.log_every, 1, 1000000));
     r.Fields(s.output, Field{"memory_limit_mib", &O::memory_limit_mib, kPositive});
     r.Finish();

@@ -321,6 +321,7 @@ std::string ScenarioToToml(const Scenario& s) {
   w.Key("directory", Quote(s.output.directory));
   w.Key("csv", Bool(s.output.csv));
   w.Key("plot", Bool(s.output.plot));
+  w.Key("formats", Quote(s.output.formats));
   w.Key("log_every", std::to_string(sim.log_every));
   w.Key("memory_limit_mib", s.output.memory_limit_mib);
 

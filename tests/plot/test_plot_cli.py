@@ -22,6 +22,8 @@ import plotcheck  # noqa: E402
 class RenderedFixtureTest(cli_support.RenderedTwice, unittest.TestCase, plotcheck.FigureChecks):
     """One fixture folder rendered twice (in two copies) with every format."""
 
+    plot_args = ("--formats", "png,pdf,svg")
+
     @classmethod
     def make_outdir(cls, path: str):
         fixture.make_outdir(path)
@@ -51,7 +53,8 @@ class RenderedFixtureTest(cli_support.RenderedTwice, unittest.TestCase, plotchec
             html = f.read()
         self.assertNotRegex(html, r"(src|href)=\"(https?:|//|file:)")
         self.assertNotIn("<link", html)
-        self.assertNotIn("<script", html)
+        self.assertNotRegex(html, r"<script[^>]*\ssrc=")  # scripts inline only
+        self.assertIn('<script id="report-data" type="application/json">', html)
         sources = re.findall(r'<img alt="([^"]+)" src="data:image/png;base64,([^"]+)"', html)
         self.assertEqual([name for name, _ in sources], list(plotcheck.FIGURES))
         # The embedded image is the figure file itself.
@@ -156,7 +159,7 @@ class ExitCodeTest(unittest.TestCase):
 
     def test_bad_formats(self):
         self.assert_usage_error(plotcheck.run_plot(self.out, "--formats", "png,jpg"),
-                                "--formats = 'png,jpg'", "png,pdf,svg")
+                                "--formats = 'png,jpg'", "png,pdf,svg", "none")
 
     def test_bad_zoom(self):
         for zoom in ("32", "32,30", "a,b", "nan,3", "-1,1"):
@@ -208,7 +211,7 @@ class ExitCodeTest(unittest.TestCase):
     def test_without_matplotlib_writes_report_and_exits_4(self):
         # An interpreter where matplotlib cannot be imported (the pyenv python3 on PATH is one).
         code = ("import sys, runpy; sys.modules['matplotlib'] = None; "
-                f"sys.argv = [{plotcheck.SCRIPT!r}, {self.out!r}]; "
+                f"sys.argv = [{plotcheck.SCRIPT!r}, {self.out!r}, '--formats', 'png']; "
                 f"runpy.run_path({plotcheck.SCRIPT!r}, run_name='__main__')")
         import subprocess
 
@@ -222,6 +225,28 @@ class ExitCodeTest(unittest.TestCase):
         self.assertIn("figures skipped", md)
         self.assertIn("| 1 | ASOSMC tracks attitude best", md)
         self.assertFalse(os.path.exists(os.path.join(self.out, "figures")))
+        with open(os.path.join(self.out, "report.html"), encoding="utf-8") as f:
+            self.assertIn('id="report-data"', f.read())  # the interactive part needs no matplotlib
+
+    def test_default_is_the_interactive_report_without_matplotlib(self):
+        # No --formats: report.html alone, and matplotlib is never imported.
+        code = ("import sys, runpy; sys.modules['matplotlib'] = None; "
+                f"sys.argv = [{plotcheck.SCRIPT!r}, {self.out!r}]; "
+                f"runpy.run_path({plotcheck.SCRIPT!r}, run_name='__main__')")
+        import subprocess
+
+        r = subprocess.run([sys.executable, "-B", "-c", code], capture_output=True, text=True,
+                           timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stderr, "")  # a fast run says nothing on stderr
+        self.assertFalse(os.path.exists(os.path.join(self.out, "figures")))
+        with open(os.path.join(self.out, "report.html"), encoding="utf-8") as f:
+            html = f.read()
+        self.assertIn('id="report-data"', html)
+        self.assertIn("uPlot", html)  # the charting library, inlined
+        # The verdicts come before the interactive charts, and the settings after them.
+        self.assertLess(html.index('<section id="answer">'), html.index('id="interactive"'))
+        self.assertLess(html.index('id="interactive"'), html.index("<h2>Scenario</h2>"))
 
 
 if __name__ == "__main__":

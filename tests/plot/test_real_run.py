@@ -22,6 +22,8 @@ VERDICTS = ("reproduced", "not reproduced", "not applicable")
 
 @cli_support.requires_cli
 class RealRunTest(cli_support.RenderedTwice, unittest.TestCase, plotcheck.FigureChecks):
+    plot_args = ("--formats", "png,pdf,svg")
+
     @classmethod
     def make_outdir(cls, path: str):
         # 0: every run completed; 3: a run diverged (outputs still written).

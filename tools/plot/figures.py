@@ -223,6 +223,9 @@ def fig3_trajectory_3d(fig, plot: Plot):
     handles = [Line2D([], [], label="reference", **plot_style.REFERENCE_STYLE)]
     handles += [Line2D([], [], label=r.label, linewidth=1.3, **r.style.kwargs())
                 for r in plot.runs]
+    if any(r.diverged for r in plot.runs):
+        handles.append(Line2D([], [], marker="x", color="#444444", linestyle="none",
+                              label="last point in view"))
     legend_ax.legend(handles=handles, loc="center", ncol=legend_columns(fig, len(handles)),
                      handlelength=3.0)
     runs = plot.with_data
@@ -231,16 +234,22 @@ def fig3_trajectory_3d(fig, plot: Plot):
         return
 
     def path(run, names):
-        # One index set for the three coordinates: decimate by time, not per coordinate.
+        # One index set for the three coordinates: decimate by time, not per coordinate; the
+        # last sample kept (where a diverged run stopped).
         t = column(run, "t")
         step = max(1, int(math.ceil(t.size / MAX_POINTS)))
-        return [finite(column(run, c)[::step]) for c in names]
+        idx = np.arange(0, t.size, step)
+        if idx[-1] != t.size - 1:
+            idx = np.append(idx, t.size - 1)
+        return [finite(column(run, c)[idx]) for c in names]
 
-    ref = path(runs[0], ("x_ref", "y_ref", "z_ref"))
+    # The reference of the longest run: a diverged run's stops early.
+    ref = path(max(runs, key=lambda r: column(r, "t").size), ("x_ref", "y_ref", "z_ref"))
     paths = [(run, path(run, ("x", "y", "z"))) for run in runs]
+    times = {run.name: path(run, ("t",))[0] for run in runs}
     # Box from the reference and the completed runs; a diverged run widens it unless it goes
     # far beyond (more than one span), in which case its points outside the box are hidden
-    # (3-D axes do not clip lines).
+    # (3-D axes do not clip lines) and a cross marks its last point inside.
     boxes = []
     for k in range(3):
         kept = _range([ref[k]] + [p[k] for r, p in paths if not r.diverged])
@@ -251,16 +260,29 @@ def fig3_trajectory_3d(fig, plot: Plot):
             lo, hi = min(lo, wild[0]), max(hi, wild[1])
             span = max(hi - lo, 0.5)
         boxes.append((lo - 0.05 * span, hi + 0.05 * span))
-    ax.plot(*ref, **plot_style.REFERENCE_STYLE)
+    # Drawn in call order (not by depth), so the reference, drawn last, stays on top of the
+    # laps that overlap it.
+    ax.computed_zorder = False
     for run, xyz in paths:
         if run.diverged:
             inside = np.ones(xyz[0].size, dtype=bool)
             for v, (lo, hi) in zip(xyz, boxes):
                 inside &= (v >= lo) & (v <= hi)
             xyz = [np.where(inside, v, np.nan) for v in xyz]
-        ax.plot(*xyz, **run.style.kwargs())
+        ax.plot(*xyz, linewidth=0.7, alpha=0.85, **run.style.kwargs())
         ax.plot([xyz[0][0]], [xyz[1][0]], [xyz[2][0]], marker="o", markersize=3,
                 color=run.style.color, linestyle="none")
+        if run.diverged:
+            seen = np.flatnonzero(np.isfinite(xyz[0]) & np.isfinite(xyz[1]) & np.isfinite(xyz[2]))
+            if seen.size:
+                k = seen[-1]
+                ax.plot([xyz[0][k]], [xyz[1][k]], [xyz[2][k]], marker="x", markersize=6,
+                        markeredgewidth=1.5, color=run.style.color, linestyle="none")
+                where = ("diverged" if k == xyz[0].size - 1
+                         else "leaves the box") + f" at t = {times[run.name][k]:.4g} s"
+                ax.text(xyz[0][k], xyz[1][k], xyz[2][k], f"  {run.name} {where}",
+                        color=run.style.color, fontsize=plot_style.FONT_SIZE_PT - 1)
+    ax.plot(*ref, zorder=10, **{**plot_style.REFERENCE_STYLE, "linewidth": 1.4})
     for setter, box in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), boxes):
         setter(*box)
     ax.set_xlabel("x [m]", labelpad=-2)

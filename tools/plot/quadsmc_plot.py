@@ -135,6 +135,8 @@ def run_sweep(args, outdir: str) -> int:
         raise UsageError(f"--zoom = {args.zoom!r}: applies to the time series of a `quadsmc run` "
                          f"folder; {outdir} is a sweep folder")
     outdir_io.load_sweep_summary(outdir)  # malformed input is exit 2 even without numpy
+    if not formats:
+        return EXIT_OK  # --formats none: a sweep folder has no interactive report yet
     try:
         import sweep_figures  # imports numpy and matplotlib
     except ImportError as e:

@@ -494,8 +494,8 @@ def answer_blocks(metrics: dict, claim_list: list) -> list:
               for v in (claims_mod.REPRODUCED, claims_mod.NOT_REPRODUCED,
                         claims_mod.NOT_APPLICABLE)]
     summary = ", ".join(f"**{n} {v}**" for v, n in counts if n)
-    rows = tuple((c.key, f"{c.statement} ({c.source})", f"**{c.verdict}**", c.evidence)
-                 for c in claim_list)
+    # The claim alone (its source and rule are in the rules table further down).
+    rows = tuple((c.key, c.statement, f"**{c.verdict}**", c.evidence) for c in claim_list)
     wname, ranking = ranking_rows(metrics)
     return ([Heading(2, f"Claims of the paper: {summary}")]
             + divergence_blocks(metrics)

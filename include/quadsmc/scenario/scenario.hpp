@@ -49,6 +49,9 @@ struct OutputOptions {
   std::string directory;
   bool csv = true;   ///< write <controller>.csv (the log is kept only when true)
   bool plot = true;  ///< call the plotting step after writing (also `--no-plot`)
+  /// Static figures `quadsmc run` draws besides the interactive report.html: a comma-separated
+  /// subset of png, pdf, svg, or "none" (also `--formats`, which wins; docs/outputs.md).
+  std::string formats = "none";
   /// Upper bound on the logs kept in memory, all controllers together [MiB] (default 2 GiB).
   double memory_limit_mib = 2048.0;
 };
@@ -146,5 +149,11 @@ std::string NearestName(std::string_view word, const std::vector<std::string>& c
 
 /// FNV-1a 64-bit hash, as 16 lowercase hex digits (the manifest's scenario hash).
 std::string Fnv1a64Hex(std::string_view text);
+
+/// What `[output] formats` and `--formats` accept, as an error message says it.
+inline constexpr const char* kFigureFormatsAllowed =
+    "a comma-separated subset of png, pdf, svg (\"png,pdf\"), or \"none\"";
+/// True when `text` is "none" or a comma-separated list of png, pdf, svg (no spaces).
+bool IsFigureFormatList(std::string_view text);
 
 }  // namespace quadsmc::scenario
