@@ -7,7 +7,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash scripts/install-deps.sh
-cmake --preset release >/dev/null
+# Configure once: a build re-runs CMake by itself when a CMakeLists.txt changes. Again when no
+# plotting Python was found last time (install-deps may just have installed it).
+if ! grep -qE '^QUADSMC_PLOT_PYTHON:FILEPATH=.+' build/release/CMakeCache.txt 2>/dev/null; then
+  cmake --preset release >/dev/null
+fi
 cmake --build --preset release --target quadsmc_cli
 # quadsmc exits 3 when a flight diverged, all outputs still written. In the paper's comparison
 # that is the expected result (CSMC with the Table 2 gains leaves the position bound at 48.02 s,

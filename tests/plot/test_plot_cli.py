@@ -208,15 +208,18 @@ class ExitCodeTest(unittest.TestCase):
             f.write("\n".join(lines) + "\n")
         self.assert_usage_error(plotcheck.run_plot(self.out), "csmc.csv: malformed numeric data")
 
-    def test_without_matplotlib_writes_report_and_exits_4(self):
+    def run_without_matplotlib(self, *args):
         # An interpreter where matplotlib cannot be imported (the pyenv python3 on PATH is one).
-        code = ("import sys, runpy; sys.modules['matplotlib'] = None; "
-                f"sys.argv = [{plotcheck.SCRIPT!r}, {self.out!r}, '--formats', 'png']; "
-                f"runpy.run_path({plotcheck.SCRIPT!r}, run_name='__main__')")
         import subprocess
 
-        r = subprocess.run([sys.executable, "-B", "-c", code], capture_output=True, text=True,
-                           timeout=120)
+        code = ("import sys, runpy; sys.modules['matplotlib'] = None; "
+                f"sys.argv = {[plotcheck.SCRIPT, self.out, *args]!r}; "
+                f"runpy.run_path({plotcheck.SCRIPT!r}, run_name='__main__')")
+        return subprocess.run([sys.executable, "-B", "-c", code], capture_output=True,
+                              text=True, timeout=120)
+
+    def test_without_matplotlib_writes_report_and_exits_4(self):
+        r = self.run_without_matplotlib("--formats", "png")
         self.assertEqual(r.returncode, 4, r.stderr)
         self.assertIn("figures skipped", r.stderr)
         self.assertIn("python3-matplotlib", r.stderr)
@@ -230,13 +233,7 @@ class ExitCodeTest(unittest.TestCase):
 
     def test_default_is_the_interactive_report_without_matplotlib(self):
         # No --formats: report.html alone, and matplotlib is never imported.
-        code = ("import sys, runpy; sys.modules['matplotlib'] = None; "
-                f"sys.argv = [{plotcheck.SCRIPT!r}, {self.out!r}]; "
-                f"runpy.run_path({plotcheck.SCRIPT!r}, run_name='__main__')")
-        import subprocess
-
-        r = subprocess.run([sys.executable, "-B", "-c", code], capture_output=True, text=True,
-                           timeout=120)
+        r = self.run_without_matplotlib()
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(r.stderr, "")  # a fast run says nothing on stderr
         self.assertFalse(os.path.exists(os.path.join(self.out, "figures")))

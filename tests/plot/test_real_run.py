@@ -95,5 +95,63 @@ class RealRunTest(cli_support.RenderedTwice, unittest.TestCase, plotcheck.Figure
         self.assertNotRegex(html, r"(src|href)=\"(https?:|//|file:)")
 
 
+@cli_support.requires_cli
+class DefaultOutputTest(cli_support._TemporaryFolder, unittest.TestCase):
+    """What `quadsmc run` writes by default (report.html alone) and on --formats / the key."""
+
+    def run_paper(self, name, *args):
+        out = os.path.join(self.tmp, name)
+        r = cli_support.run_cli("run", cli_support.SCENARIO, "--out", out, *args)
+        return out, r
+
+    def test_default_is_the_interactive_report_only(self):
+        out, r = self.run_paper("default")
+        self.assertEqual(r.returncode, 3, r.stderr)  # CSMC diverges in the paper's comparison
+        self.assertFalse(os.path.exists(os.path.join(out, "figures")))
+        self.assertIn(f"quadsmc: report written to {out}/report.html\n", r.stderr)
+        self.assertNotIn("quadsmc_plot:", r.stderr)  # a fast step says nothing while it works
+        with open(os.path.join(out, "report.html"), encoding="utf-8") as f:
+            html = f.read()
+        self.assertIn('id="report-data"', html)
+        self.assertNotIn("data:image/png", html)
+        self.assertEqual([f for f in os.listdir(out) if "tmp" in f], [])
+        # The binary copies of the CSV files live in a temporary folder, removed afterwards.
+        self.assertEqual([f for f in os.listdir(out) if f.endswith(".npy")], [])
+
+    def test_formats_option_draws_and_reports_progress(self):
+        out, r = self.run_paper("png", "--formats", "png")
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertEqual(sorted(os.listdir(os.path.join(out, "figures"))),
+                         sorted(f"{n}.png" for n in plotcheck.FIGURES))
+        self.assertIn("quadsmc_plot: drawing 8 figures (png)", r.stderr)
+        self.assertIn("figures (png) to", r.stderr)
+        out, r = self.run_paper("quiet", "--formats", "svg", "--quiet")
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertEqual(r.stderr, "")
+        self.assertTrue(os.path.isfile(os.path.join(out, "figures", "fig3_trajectory_3d.svg")))
+
+    def test_scenario_key_and_option_precedence(self):
+        out, r = self.run_paper("key", "--set", 'output.formats="pdf"', "--quiet")
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(out, "figures", "fig4_states.pdf")))
+        out, r = self.run_paper("wins", "--set", 'output.formats="pdf"', "--formats", "none",
+                                "--quiet")
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(out, "figures")))
+
+    def test_bad_formats_are_usage_errors(self):
+        out, r = self.run_paper("bad1", "--formats", "png,jpg")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("--formats", r.stderr)
+        self.assertIn("'png,jpg'", r.stderr)
+        self.assertIn("png, pdf, svg", r.stderr)
+        self.assertFalse(os.path.exists(out))
+        out, r = self.run_paper("bad2", "--set", 'output.formats="gif"')
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn('output.formats = "gif"', r.stderr)
+        self.assertIn("png, pdf, svg", r.stderr)
+        self.assertFalse(os.path.exists(out))
+
+
 if __name__ == "__main__":
     unittest.main()
