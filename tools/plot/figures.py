@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
+from matplotlib.ticker import MaxNLocator, NullLocator  # noqa: E402
 
 import claims  # noqa: E402
 import decimate  # noqa: E402
@@ -486,6 +486,9 @@ def input_spectra(fig, plot: Plot):
             ax.loglog(f, p, **run.style.kwargs())
             drawn = True
         ax.axvline(plot.hf_cutoff_hz, color="#444444", linewidth=0.8, dashes=(1.0, 1.5))
+        # The PSD spans ten decades and more: eight unlabelled minor ticks in each add nothing
+        # to read but half the figure's drawing time.
+        ax.yaxis.set_minor_locator(NullLocator())
         if not drawn:
             no_data(ax, "no spectrum")
 

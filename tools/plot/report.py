@@ -293,7 +293,7 @@ def claims_blocks(claim_list: list) -> list:
               for v in (claims_mod.REPRODUCED, claims_mod.NOT_REPRODUCED,
                         claims_mod.NOT_APPLICABLE)}
     summary = ", ".join(f"{n} {v}" for v, n in counts.items())
-    return [Heading(2, "Claims of the paper: the rules"),
+    return [Heading(2, "Claims of the paper"),
             Para(f"The paper's conclusions (Section 5 and Conclusions), each judged by the rule "
                  f"shown on this run's metrics.json ({summary})."),
             Table(("#", "claim (paper)", "rule", "verdict", "evidence"), rows)]
@@ -497,7 +497,7 @@ def answer_blocks(metrics: dict, claim_list: list) -> list:
     # The claim alone (its source and rule are in the rules table further down).
     rows = tuple((c.key, c.statement, f"**{c.verdict}**", c.evidence) for c in claim_list)
     wname, ranking = ranking_rows(metrics)
-    return ([Heading(2, f"Claims of the paper: {summary}")]
+    return ([Heading(2, f"Verdicts on the paper's claims: {summary}")]
             + divergence_blocks(metrics)
             + [Table(("#", "claim (paper)", "verdict", "evidence"), rows),
                Para(f"**Ranking** (window {wname}: RMS of the position error vector; the "

@@ -54,7 +54,7 @@ def generated_section(metrics: dict, manifest: dict, chattering) -> str:
 
 def main(argv) -> int:
     outdir = argv[0] if argv else os.path.join(ROOT, "out", "paper")
-    rc = quadsmc_plot.main([outdir, "--quiet"])
+    rc = quadsmc_plot.main([outdir, "--formats", "png", "--quiet"])
     if rc != 0:
         return rc
     try:
