@@ -4,12 +4,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <bit>
 #include <charconv>
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <ostream>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "build_info.hpp"
@@ -74,7 +76,8 @@ bool ParseNumericCsv(const std::string& text, std::size_t& columns, std::vector<
 
 // numpy's .npy format, version 1.0: magic, a header dict padded to a multiple of 64 bytes, then
 // the little-endian float64 data in C order.
-void WriteNpy(const fs::path& path, std::size_t columns, const std::vector<double>& values) {
+bool WriteNpy(const fs::path& path, std::size_t columns, const std::vector<double>& values) {
+  static_assert(std::endian::native == std::endian::little, "the header says '<f8'");
   std::ostringstream dict;
   dict << "{'descr': '<f8', 'fortran_order': False, 'shape': (" << values.size() / columns << ", "
        << columns << "), }";
@@ -90,6 +93,8 @@ void WriteNpy(const fs::path& path, std::size_t columns, const std::vector<doubl
   f.write(header.data(), static_cast<std::streamsize>(header.size()));
   f.write(reinterpret_cast<const char*>(values.data()),
           static_cast<std::streamsize>(values.size() * sizeof(double)));
+  f.close();
+  return static_cast<bool>(f);
 }
 
 // The .npy copies of a run folder's CSV files, in a temporary folder removed on destruction.
@@ -103,18 +108,15 @@ class SeriesCache {
       dir_.clear();
       return;
     }
-    std::string text;
-    std::vector<double> values;
-    for (const fs::directory_entry& e : fs::directory_iterator(outdir, ec)) {
-      if (!e.is_regular_file(ec) || e.path().extension() != ".csv") continue;
-      std::ifstream in(e.path(), std::ios::binary);
-      text.resize(static_cast<std::size_t>(e.file_size(ec)));
-      in.read(text.data(), static_cast<std::streamsize>(text.size()));
-      if (!in || ec) continue;
-      std::size_t columns = 0;
-      if (ParseNumericCsv(text, columns, values) && values.size() % columns == 0)
-        WriteNpy(dir_ / (e.path().stem().string() + ".npy"), columns, values);
-    }
+    std::vector<fs::path> csvs;
+    for (const fs::directory_entry& e : fs::directory_iterator(outdir, ec))
+      if (e.is_regular_file(ec) && e.path().extension() == ".csv") csvs.push_back(e.path());
+    // One thread per file: the conversion is the step's largest cost after numpy's import.
+    std::vector<std::thread> threads;
+    threads.reserve(csvs.size());
+    for (const fs::path& csv : csvs)
+      threads.emplace_back([this, csv] { Convert(csv, dir_ / (csv.stem().string() + ".npy")); });
+    for (std::thread& t : threads) t.join();
   }
   ~SeriesCache() {
     std::error_code ec;
@@ -125,6 +127,25 @@ class SeriesCache {
   const fs::path& dir() const { return dir_; }
 
  private:
+  // Any failure (an unreadable file, no memory) leaves no .npy: the script then reads the text.
+  static void Convert(const fs::path& csv, const fs::path& npy) noexcept {
+    try {
+      std::error_code ec;
+      std::string text(static_cast<std::size_t>(fs::file_size(csv, ec)), '\0');
+      if (ec) return;
+      std::ifstream in(csv, std::ios::binary);
+      in.read(text.data(), static_cast<std::streamsize>(text.size()));
+      std::size_t columns = 0;
+      std::vector<double> values;
+      if (in && ParseNumericCsv(text, columns, values) && values.size() % columns == 0 &&
+          !WriteNpy(npy, columns, values))
+        fs::remove(npy, ec);  // a short write (disk full): better no copy than a truncated one
+    } catch (...) {
+      std::error_code ec;
+      fs::remove(npy, ec);
+    }
+  }
+
   fs::path dir_;
 };
 
