@@ -257,8 +257,7 @@ std::string PlotOutputFolder(const std::filesystem::path& outdir, bool enabled,
                              const std::string& python_option, bool quiet, bool json,
                              std::ostream& err, const std::string& scenario_formats) {
   if (!enabled) return "disabled";
-  const std::string& formats =
-      PlotFormatsOption().empty() ? scenario_formats : PlotFormatsOption();
+  const std::string& formats = PlotFormatsOption().empty() ? scenario_formats : PlotFormatsOption();
   const PlotOutcome p = RunPlotStep(outdir, python_option, quiet || json, formats);
   if (!quiet || p.status == PlotOutcome::Status::kFailed) err << "quadsmc: " << p.message << "\n";
   switch (p.status) {
