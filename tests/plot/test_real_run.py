@@ -125,15 +125,13 @@ class DefaultOutputTest(cli_support._TemporaryFolder, unittest.TestCase):
                          sorted(f"{n}.png" for n in plotcheck.FIGURES))
         self.assertIn("quadsmc_plot: drawing 8 figures (png)", r.stderr)
         self.assertIn("figures (png) to", r.stderr)
-        out, r = self.run_paper("quiet", "--formats", "svg", "--quiet")
-        self.assertEqual(r.returncode, 3, r.stderr)
-        self.assertEqual(r.stderr, "")
-        self.assertTrue(os.path.isfile(os.path.join(out, "figures", "fig3_trajectory_3d.svg")))
 
     def test_scenario_key_and_option_precedence(self):
         out, r = self.run_paper("key", "--set", 'output.formats="pdf"', "--quiet")
         self.assertEqual(r.returncode, 3, r.stderr)
-        self.assertTrue(os.path.isfile(os.path.join(out, "figures", "fig4_states.pdf")))
+        self.assertEqual(r.stderr, "")  # --quiet: no progress while the figures are drawn
+        self.assertEqual(sorted(os.listdir(os.path.join(out, "figures"))),
+                         sorted(f"{n}.pdf" for n in plotcheck.FIGURES))
         out, r = self.run_paper("wins", "--set", 'output.formats="pdf"', "--formats", "none",
                                 "--quiet")
         self.assertEqual(r.returncode, 3, r.stderr)
