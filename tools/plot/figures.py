@@ -8,6 +8,7 @@ no timestamps, so two renders of the same output folder are byte-identical.
 from __future__ import annotations
 
 import math
+import multiprocessing
 import os
 import re
 from dataclasses import dataclass, field
@@ -20,9 +21,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
+from matplotlib.ticker import MaxNLocator, NullLocator  # noqa: E402
 
 import claims  # noqa: E402
+import decimate  # noqa: E402
 import figure_catalog  # noqa: E402
 import outdir_io  # noqa: E402
 import plot_style  # noqa: E402
@@ -98,22 +100,16 @@ def envelope(t: np.ndarray, y: np.ndarray, max_points: int = MAX_POINTS):
     """(t, y) reduced to the min and max of each bin, in time order, when longer than max_points.
 
     Each bin contributes its minimum and its maximum sample (in the order they occur), so the
-    drawn band of a chattering signal and every extremum are exact.
+    drawn band of a chattering signal and every extremum are exact. A bin with no finite sample
+    keeps its first one, so matplotlib breaks the line there.
     """
     n = t.size
     if n <= max_points:
         return t, y
-    bins = max_points // 2
-    edges = np.linspace(0, n, bins + 1).astype(np.int64)
-    y_safe = np.where(np.isfinite(y), y, 0.0)
-    idx = []
-    for a, b in zip(edges[:-1], edges[1:]):
-        if b <= a:
-            continue
-        seg = y_safe[a:b]
-        i_min, i_max = a + int(np.argmin(seg)), a + int(np.argmax(seg))
-        idx.extend(sorted({i_min, i_max}))
-    idx = np.asarray(idx, dtype=np.int64)
+    edges = np.unique(np.linspace(0, n, max_points // 2 + 1).astype(np.int64))
+    first, second, empty = decimate.minmax_indices(y, edges)
+    first = np.where(empty, edges[:-1], first)
+    idx = np.unique(np.concatenate((first, second[~empty])))
     return t[idx], y[idx]
 
 
@@ -227,6 +223,9 @@ def fig3_trajectory_3d(fig, plot: Plot):
     handles = [Line2D([], [], label="reference", **plot_style.REFERENCE_STYLE)]
     handles += [Line2D([], [], label=r.label, linewidth=1.3, **r.style.kwargs())
                 for r in plot.runs]
+    if any(r.diverged for r in plot.runs):
+        handles.append(Line2D([], [], marker="x", color="#444444", linestyle="none",
+                              label="last point in view"))
     legend_ax.legend(handles=handles, loc="center", ncol=legend_columns(fig, len(handles)),
                      handlelength=3.0)
     runs = plot.with_data
@@ -235,16 +234,22 @@ def fig3_trajectory_3d(fig, plot: Plot):
         return
 
     def path(run, names):
-        # One index set for the three coordinates: decimate by time, not per coordinate.
+        # One index set for the three coordinates: decimate by time, not per coordinate; the
+        # last sample kept (where a diverged run stopped).
         t = column(run, "t")
         step = max(1, int(math.ceil(t.size / MAX_POINTS)))
-        return [finite(column(run, c)[::step]) for c in names]
+        idx = np.arange(0, t.size, step)
+        if idx[-1] != t.size - 1:
+            idx = np.append(idx, t.size - 1)
+        return [finite(column(run, c)[idx]) for c in names]
 
-    ref = path(runs[0], ("x_ref", "y_ref", "z_ref"))
+    # The reference of the longest run: a diverged run's stops early.
+    ref = path(max(runs, key=lambda r: column(r, "t").size), ("x_ref", "y_ref", "z_ref"))
     paths = [(run, path(run, ("x", "y", "z"))) for run in runs]
+    times = {run.name: path(run, ("t",))[0] for run in runs}
     # Box from the reference and the completed runs; a diverged run widens it unless it goes
     # far beyond (more than one span), in which case its points outside the box are hidden
-    # (3-D axes do not clip lines).
+    # (3-D axes do not clip lines) and a cross marks its last point inside.
     boxes = []
     for k in range(3):
         kept = _range([ref[k]] + [p[k] for r, p in paths if not r.diverged])
@@ -255,16 +260,29 @@ def fig3_trajectory_3d(fig, plot: Plot):
             lo, hi = min(lo, wild[0]), max(hi, wild[1])
             span = max(hi - lo, 0.5)
         boxes.append((lo - 0.05 * span, hi + 0.05 * span))
-    ax.plot(*ref, **plot_style.REFERENCE_STYLE)
+    # Drawn in call order (not by depth), so the reference, drawn last, stays on top of the
+    # laps that overlap it.
+    ax.computed_zorder = False
     for run, xyz in paths:
         if run.diverged:
             inside = np.ones(xyz[0].size, dtype=bool)
             for v, (lo, hi) in zip(xyz, boxes):
                 inside &= (v >= lo) & (v <= hi)
             xyz = [np.where(inside, v, np.nan) for v in xyz]
-        ax.plot(*xyz, **run.style.kwargs())
+        ax.plot(*xyz, linewidth=0.7, alpha=0.85, **run.style.kwargs())
         ax.plot([xyz[0][0]], [xyz[1][0]], [xyz[2][0]], marker="o", markersize=3,
                 color=run.style.color, linestyle="none")
+        if run.diverged:
+            seen = np.flatnonzero(np.isfinite(xyz[0]) & np.isfinite(xyz[1]) & np.isfinite(xyz[2]))
+            if seen.size:
+                k = seen[-1]
+                ax.plot([xyz[0][k]], [xyz[1][k]], [xyz[2][k]], marker="x", markersize=6,
+                        markeredgewidth=1.5, color=run.style.color, linestyle="none")
+                where = ("diverged" if k == xyz[0].size - 1
+                         else "leaves the box") + f" at t = {times[run.name][k]:.4g} s"
+                ax.text(xyz[0][k], xyz[1][k], xyz[2][k], f"  {run.name} {where}",
+                        color=run.style.color, fontsize=plot_style.FONT_SIZE_PT - 1)
+    ax.plot(*ref, zorder=10, **{**plot_style.REFERENCE_STYLE, "linewidth": 1.4})
     for setter, box in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), boxes):
         setter(*box)
     ax.set_xlabel("x [m]", labelpad=-2)
@@ -468,6 +486,9 @@ def input_spectra(fig, plot: Plot):
             ax.loglog(f, p, **run.style.kwargs())
             drawn = True
         ax.axvline(plot.hf_cutoff_hz, color="#444444", linewidth=0.8, dashes=(1.0, 1.5))
+        # The PSD spans ten decades and more: eight unlabelled minor ticks in each add nothing
+        # to read but half the figure's drawing time.
+        ax.yaxis.set_minor_locator(NullLocator())
         if not drawn:
             no_data(ax, "no spectrum")
 
@@ -603,6 +624,54 @@ def save_figures(entries, draw, directory: str, formats) -> list:
     return written
 
 
-def write_figures(plot: Plot, directory: str, formats=FORMATS) -> list:
-    """Draws every figure of a run and saves it in each format; returns the paths written."""
-    return save_figures(FIGURES, lambda spec: render(spec, plot), directory, formats)
+# The Plot the worker processes draw: set before they fork, so each inherits it without
+# pickling the time series.
+_FORKED_PLOT = None
+# Heaviest first, so the last figure to start is a light one and the workers finish together.
+_DRAW_ORDER = ("fig6_inputs", "asosmc_mu", "fig4_states", "sliding_variables",
+               "fig5_attitude_errors", "input_spectra", "fig3_trajectory_3d", "metrics_chart")
+
+
+def _draw_in_worker(job):
+    name, directory, formats = job
+    entry = next(e for e in FIGURES if e.name == name)
+    return name, save_figures([entry], lambda spec: render(spec, _FORKED_PLOT), directory,
+                              formats)
+
+
+def write_figures(plot: Plot, directory: str, formats=FORMATS, progress=None,
+                  workers: int | None = None) -> list:
+    """Draws every figure of a run and saves it in each format; returns the paths written.
+
+    The figures are drawn in `workers` forked processes (default: one per CPU, at most one per
+    figure); each figure's bytes depend on the data alone, so the parallel drawing writes the
+    same files as a serial one. progress(text): told of the stage and of each figure done.
+    """
+    names = [n for n in _DRAW_ORDER if any(e.name == n for e in FIGURES)]
+    names += [e.name for e in FIGURES if e.name not in names]
+    if workers is None:
+        workers = min(len(names), os.cpu_count() or 1)
+    if progress:
+        progress(f"drawing {len(names)} figures ({','.join(formats)}) in {workers} "
+                 f"process{'es' if workers > 1 else ''} into {directory}")
+    done = {}
+    if workers <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+        for k, name in enumerate(names):
+            done[name] = save_figures([e for e in FIGURES if e.name == name],
+                                      lambda spec: render(spec, plot), directory, formats)
+            if progress:
+                progress(f"  {name} ({k + 1}/{len(names)})")
+    else:
+        global _FORKED_PLOT
+        _FORKED_PLOT = plot
+        os.makedirs(directory, exist_ok=True)
+        try:
+            with multiprocessing.get_context("fork").Pool(workers) as pool:
+                jobs = [(n, directory, tuple(formats)) for n in names]
+                for k, (name, paths) in enumerate(pool.imap_unordered(_draw_in_worker, jobs)):
+                    done[name] = paths
+                    if progress:
+                        progress(f"  {name} ({k + 1}/{len(names)})")
+        finally:
+            _FORKED_PLOT = None
+    return [p for e in FIGURES for p in done[e.name]]
