@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "output_writers.hpp"
+#include "plot_step.hpp"
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/tune/tuner.hpp"
 
@@ -83,6 +84,7 @@ CLI::App* AddTuneCommand(CLI::App& app, TuneCommandOptions& o) {
   cmd->add_option("-o,--out", o.out_dir, "output folder (default out/<scenario name>-tune)");
   cmd->add_option("-s,--set", o.overrides,
                   "override a scenario or tune key: key.path=value (repeatable)");
+  AddPlotOptions(*cmd, o.no_plot, o.python);
   cmd->footer(
       "Exit codes: 0 the tuning finished (divergent candidates are costed, not errors); 2 usage, "
       "scenario or tune error, or an output folder holding something else (nothing run); 1 "
@@ -138,6 +140,9 @@ int TuneCommand(const TuneCommandOptions& o, std::ostream& out, std::ostream& er
           << " in " << Number(r.wall_s) << " s\nFly the tuned gains: quadsmc run "
           << (options.out / "tuned.toml").string() << "\n";
     }
+    out.flush();
+    PlotOutputFolder(options.out, !o.no_plot && plan.base.output.plot, o.python, o.quiet, o.json,
+                     err);
     return 0;
   } catch (const scenario::ScenarioError& e) {
     return fail(e.what(), 2);

@@ -15,6 +15,8 @@ struct TuneCommandOptions {
   std::optional<unsigned> threads;     ///< --threads; overrides tune.threads
   std::string out_dir;                 ///< --out; "" = out/<scenario name>-tune
   std::vector<std::string> overrides;  ///< --set key.path=value (tune.* keys included)
+  bool no_plot = false;                ///< --no-plot: no convergence figure
+  std::string python;                  ///< --python for the plotting step
   bool quiet = false;                  ///< the tool's --quiet
   bool json = false;                   ///< the tool's --json: tune.json on stdout
 };

@@ -41,7 +41,7 @@ class TuneCli : public ::testing::Test {
         "--out", (tmp_ / out).string(),
         "--set", "tune.controller=sosmc",
         "--set", "simulation.duration=32.0",
-        "--threads", "1"};
+        "--threads", "1", "--no-plot"};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }

@@ -7,7 +7,8 @@ A `quadsmc run` folder (metrics.json): OUTDIR/report.html (interactive: the time
 charting library inlined, interactive.py) and OUTDIR/report.md; static figures
 OUTDIR/figures/<figure>.<format> only for the formats asked (default none), drawn in parallel
 processes. A `quadsmc sweep` or `merge` folder (samples.csv and summary.json, no metrics.json):
-OUTDIR/figures/sweep_*.<format> (default: png; no report; sweep_figures.py).
+OUTDIR/figures/sweep_*.<format> (default: png; no report; sweep_figures.py). A `quadsmc tune`
+folder (tune.json): OUTDIR/figures/tune_convergence.<format> (default: png; tune_figures.py).
 
 Exit codes:
   0  report (and the figures asked for) written
@@ -203,6 +204,30 @@ def interactive_block(runs: list, onset, zoom, duration):
                                        "it in a browser).")
 
 
+def run_tune(args, outdir: str) -> int:
+    """The convergence figure of a tune folder (tune_figures.py); no report."""
+    formats = parse_formats(args.formats or SWEEP_FORMATS)
+    if args.zoom is not None:
+        raise UsageError(f"--zoom = {args.zoom!r}: applies to the time series of a `quadsmc run` "
+                         f"folder; {outdir} is a tune folder")
+    if not formats:
+        return EXIT_OK
+    try:
+        import tune_figures  # imports numpy and matplotlib
+    except ImportError as e:
+        print(f"quadsmc_plot: {missing_plotting_library(e)}", file=sys.stderr)
+        return EXIT_NO_MATPLOTLIB
+    try:
+        data = tune_figures.load(outdir)
+    except tune_figures.TuneFolderError as e:
+        raise UsageError(str(e)) from e
+    directory = os.path.join(outdir, "figures")
+    written = tune_figures.write_tune_figures(data, directory, formats)
+    if not args.quiet:
+        print(f"figures: {directory} (the convergence figure x {len(written)} formats)")
+    return EXIT_OK
+
+
 def run(argv) -> int:
     args = build_parser().parse_args(argv)  # exits with 2 on a usage error
     outdir = args.outdir
@@ -210,6 +235,8 @@ def run(argv) -> int:
         raise UsageError(f"OUTDIR = {outdir!r}: not a directory")
     if outdir_io.is_sweep_folder(outdir):
         return run_sweep(args, outdir)
+    if os.path.isfile(os.path.join(outdir, "tune.json")):
+        return run_tune(args, outdir)
     # A run folder's default is report.html alone: matplotlib is imported only for figures.
     formats = parse_formats(args.formats) if args.formats is not None else ()
     progress = Progress(args.quiet)

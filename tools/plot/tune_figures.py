@@ -54,10 +54,6 @@ class Entry:
     name: str
 
 
-def is_tune_folder(outdir: str) -> bool:
-    return os.path.isfile(os.path.join(outdir, "tune.json"))
-
-
 def load(outdir: str) -> TuneData:
     path = os.path.join(outdir, "tune.json")
     try:
