@@ -1,5 +1,5 @@
-"""The convergence figure of a `quadsmc tune` folder: a real tuning (two controllers, a short
-flight) drawn by the CLI's plotting step, its best-so-far line checked against history.csv, a
+"""The convergence figure of a `quadsmc tune` folder: a real tuning (seven controllers, 20
+evaluations each, a short flight) drawn by the CLI's plotting step, its best-so-far line checked against history.csv, a
 byte-identical redraw, and a malformed tune.json refused with exit 2.
 """
 
@@ -33,8 +33,7 @@ class TuneFigureTest(unittest.TestCase):
         cls.out = os.path.join(cls.tmp, "tune")
         cli_support.run_cli_ok(
             "tune", os.path.join(ROOT, "scenarios", "tune-fair.toml"), "--out", cls.out,
-            "--set", "tune.budget=20", "--set", "simulation.duration=32.0",
-            "--set", "tune.gain[0].key=\"controllers.csmc.switching_gain.x\"", "--quiet")
+            "--set", "tune.budget=20", "--set", "simulation.duration=32.0", "--quiet")
 
     @classmethod
     def tearDownClass(cls):
