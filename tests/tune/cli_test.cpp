@@ -34,13 +34,14 @@ class TuneCli : public ::testing::Test {
     r.err = ReadBytes(tmp_ / "stderr.txt");
     return r;
   }
-  /// scenarios/tune-fair.toml with SOSMC alone and a short flight.
+  /// scenarios/tune-fair.toml with SOSMC alone and a 4 s flight (the disturbance from 2 s).
   std::vector<std::string> Tune(const std::string& out, std::vector<std::string> extra = {}) {
     std::vector<std::string> a = {
         "tune",  std::string(QUADSMC_SOURCE_DIR) + "/scenarios/tune-fair.toml",
         "--out", (tmp_ / out).string(),
         "--set", "tune.controller=sosmc",
-        "--set", "simulation.duration=32.0",
+        "--set", "simulation.duration=4.0",
+        "--set", "disturbance.onset=2.0",
         "--threads", "1", "--no-plot"};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
@@ -111,7 +112,7 @@ INSTANTIATE_TEST_SUITE_P(
     Tune, TuneCliBad,
     ::testing::Values(Bad{"tune.budget=0", "tune.budget"},
                       Bad{"tune.gain[0].key=\"controllers.csmc.switching_gain.rol\"", "tune.gain[0].key"},
-                      Bad{"tune.gain[0].min=1.0", "tune.gain[0].max"},
+                      Bad{"tune.gain[0].min=10.0", "tune.gain[0].max"},
                       Bad{"tune.gain[2].min=-1.0", "tune.gain[2].min"},
                       Bad{"tune.objective[0].metric=\"after_disturbance.roll.rms\"", "tune.objective[0].metric"},
                       Bad{"tune.controller=\"sosmcc\"", "tune.controller"},

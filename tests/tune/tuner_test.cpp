@@ -23,8 +23,8 @@ using sweep::test::WriteBytes;
 
 std::string PaperText() { return ReadBytes(std::filesystem::path(QUADSMC_SOURCE_DIR) / "scenarios/paper.toml"); }
 
-// The disturbance starts at 30 s: 32 s of flight see it and stay cheap under the sanitizers.
-const std::vector<std::string> kShort = {"simulation.duration=32.0"};
+// 4 s of flight with the disturbance from 2 s: cheap under the sanitizers.
+const std::vector<std::string> kShort = {"simulation.duration=4.0", "disturbance.onset=2.0"};
 
 /// SOSMC's attitude integral gains for roll and pitch, on a log scale, against the attitude RMSE.
 std::string TuneTable(const std::string& extra = "") {
@@ -138,7 +138,7 @@ TEST(Tuner, RefusesAFolderOfAnotherTuningOrOfAnythingElse) {
   o.stop_after = 1;
   RunTune(Plan(), o);
   o.stop_after = 0;
-  EXPECT_THROW(RunTune(Plan("", {"simulation.duration=32.0", "tune.seed=4"}), o), TuneUsageError);
+  EXPECT_THROW(RunTune(Plan("", {"simulation.duration=4.0", "tune.seed=4"}), o), TuneUsageError);
   WriteBytes(dir / "b.txt", "x");
   o.out = dir.path();
   EXPECT_THROW(RunTune(Plan(), o), TuneUsageError);
@@ -188,16 +188,16 @@ TEST(Tuner, CostLevelsPutEveryDivergenceAboveEveryCompletedFlight) {
   done.metrics.assign(plan.metrics.names.size(), 0.0);
   done.metrics[plan.spec.objective[0].column] = 3.0;
   done.metrics[plan.spec.objective[1].column] = 4.0;
-  EXPECT_EQ(FlightCost(plan, done, 32.0), 7.0);
+  EXPECT_EQ(FlightCost(plan, done, 4.0), 7.0);
   done.metrics[plan.spec.objective[0].column] = 1e9;
-  EXPECT_EQ(FlightCost(plan, done, 32.0), 100.0) << "cut to the penalty";
+  EXPECT_EQ(FlightCost(plan, done, 4.0), 100.0) << "cut to the penalty";
   sweep::RunOutcome late, early;
   late.status = early.status = RunStatus::kDiverged;
-  late.end_time = 31.0;
-  early.end_time = 1.0;
-  EXPECT_GT(FlightCost(plan, late, 32.0), 100.0);
-  EXPECT_GT(FlightCost(plan, early, 32.0), FlightCost(plan, late, 32.0)) << "earlier costs more";
-  EXPECT_LE(FlightCost(plan, early, 32.0), 200.0);
+  late.end_time = 3.9;
+  early.end_time = 0.1;
+  EXPECT_GT(FlightCost(plan, late, 4.0), 100.0);
+  EXPECT_GT(FlightCost(plan, early, 4.0), FlightCost(plan, late, 4.0)) << "earlier costs more";
+  EXPECT_LE(FlightCost(plan, early, 4.0), 200.0);
 }
 
 TEST(Tuner, TheRobustStatisticsAreOrderedAsTheyMustBe) {
