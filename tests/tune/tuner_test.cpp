@@ -208,7 +208,8 @@ TEST(Tuner, TheRobustStatisticsAreOrderedAsTheyMustBe) {
   const std::vector<double> gains = {0.4, 0.4};
   std::map<std::string, double> cost;
   for (const char* stat : {"mean", "quantile", "cvar"}) {
-    std::vector<std::string> o = kShort;
+    // Its disturbance components start at 30 s, and its [sweep] compares after-onset metrics.
+    std::vector<std::string> o = {"simulation.duration=32.0"};
     o.push_back(std::string("tune.statistic=") + stat);
     const TunePlan plan = PlanTune(text, "robust.toml", o);
     cost[stat] = EvaluateCandidates(plan, "sosmc", {gains}, 2).front().cost;
