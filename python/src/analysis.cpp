@@ -1,5 +1,6 @@
 // quadsmc.sweep, quadsmc.stability and quadsmc.tune: the data of summary.json, of `quadsmc
-// stability --json` and of tune.json (docs/python.md "Sweeps and stability"). The C++ runs without the GIL; a sweep polls Ctrl-C.
+// stability --json` and of tune.json (docs/python.md "Sweeps, stability and tuning"). The C++
+// runs without the GIL; a sweep polls Ctrl-C.
 #include <pybind11/stl.h>
 
 #include <sstream>
