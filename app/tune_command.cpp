@@ -136,7 +136,8 @@ int TuneCommand(const TuneCommandOptions& o, std::ostream& out, std::ostream& er
       out << tune::TuneJson(plan, r);
     } else if (!o.quiet) {
       PrintSummary(plan, r, out);
-      out << "\nWrote " << options.out.string() << "/{tuned.toml, tune.json, <controller>/history.csv}"
+      out << "\nWrote " << options.out.string()
+          << "/{tuned.toml, tune.json, <controller>/history.csv}"
           << " in " << Number(r.wall_s) << " s\nFly the tuned gains: quadsmc run "
           << (options.out / "tuned.toml").string() << "\n";
     }
