@@ -426,6 +426,7 @@ void Tally(ControllerTuning& t) {
   t.rejected.clear();
   t.diverged.clear();
   t.invalid = 0;
+  t.clipped = 0;
   for (const Evaluation& e : t.history) {
     if (e.status == EvaluationStatus::kRejected) {
       std::size_t pos = 0;
