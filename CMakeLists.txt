@@ -29,6 +29,14 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # FFTW 3 (Debian libfftw3-dev) for the metrics' spectral share; found through its pkg-config file.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# SLEEF (Debian libsleef-dev) is the elementary-function layer of the simulation and metrics
+# (docs/performance.md, "The math layer"): its cinz functions give the same bits for every lane
+# count and instruction set, so results depend neither on the CPU nor on the C library.
+pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
+
+# No fused multiply-add anywhere: a contraction the compiler makes for one target and not another
+# would change results between the scalar path, the SIMD lanes and other CPUs.
+add_compile_options(-ffp-contract=off)
 
 if(QUADSMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

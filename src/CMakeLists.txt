@@ -13,10 +13,17 @@ add_library(quadsmc ${QUADSMC_CORE_SOURCES})
 add_library(quadsmc::quadsmc ALIAS quadsmc)
 target_include_directories(quadsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                           $<INSTALL_INTERFACE:include>)
-target_link_libraries(quadsmc PUBLIC Eigen3::Eigen PRIVATE PkgConfig::FFTW3)
+target_link_libraries(quadsmc PUBLIC Eigen3::Eigen PkgConfig::SLEEF PRIVATE PkgConfig::FFTW3)
 target_compile_features(quadsmc PUBLIC cxx_std_20)
 set_target_properties(quadsmc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 quadsmc_set_warnings(quadsmc)
+# The AVX lane kernel (src/simulation/lane_loop.hpp): AVX without FMA (-ffp-contract=off holds
+# for every file), run only where the CPU has AVX (LaneKernelRuns). Eigen's alignment stays the
+# baseline's 16 bytes, so every type the kernel shares with the rest of the library (configs,
+# results) has one layout.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/simulation/lanes_avx.cpp
+                            PROPERTIES COMPILE_OPTIONS "-mavx"
+                            COMPILE_DEFINITIONS "EIGEN_MAX_STATIC_ALIGN_BYTES=16;EIGEN_MAX_ALIGN_BYTES=16")
 
 # Scenario files (TOML) and result writers: a separate library so the core stays file-free.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenario/CMakeLists.txt)

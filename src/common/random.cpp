@@ -1,5 +1,6 @@
 // Counter-based draws and the normal distribution (docs/sweeps.md "Random numbers").
 #include "quadsmc/common/random.hpp"
+#include "quadsmc/math/scalar.hpp"
 
 #include <cmath>
 #include <limits>
@@ -55,7 +56,7 @@ constexpr double kF[8] = {1.0,
 // The tail branch of AS 241 for a tail probability r in (0, 0.5]: returns x >= 0 with
 // Q(x) = r (the caller applies the sign).
 double TailQuantile(double r) {
-  double s = std::sqrt(-std::log(r));
+  double s = math::Sqrt(-math::Log(r));
   if (s <= 5.0) {
     s -= 1.6;
     return Poly7(kC, s) / Poly7(kD, s);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/math/scalar.hpp"
 
 namespace quadsmc {
 
@@ -10,12 +11,15 @@ Vec6 DisturbanceSpec::Evaluate(double t) const {
   Vec6 d = Vec6::Zero();
   for (const DisturbanceComponent& c : components) {
     if (t < c.start_time || t >= c.end_time) continue;  // gate H(t - t0) (docs/model.md §10)
-    double v = c.amplitude;
     if (c.shape == DisturbanceShape::kSinusoid) {
       const double tau = c.time_shifted ? t - c.start_time : t;
-      v *= std::sin(c.frequency * tau + c.phase);
+      double sin_wt, cos_wt, sin_phase, cos_phase;
+      math::SinCos(c.frequency * tau, sin_wt, cos_wt);
+      math::SinCos(c.phase, sin_phase, cos_phase);
+      d[c.axis] += SinusoidTerm(c.amplitude, sin_wt, cos_wt, sin_phase, cos_phase);
+    } else {
+      d[c.axis] += c.amplitude;
     }
-    d[c.axis] += v;
   }
   return d * scale;
 }

@@ -22,6 +22,7 @@
 
 #include "quadsmc/common/random.hpp"
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/math/scalar.hpp"
 
 namespace quadsmc {
 namespace {
@@ -39,7 +40,7 @@ double IncompleteGammaTail(int n, double x) {
       term *= x / k;
       partial += term;
     }
-    return -std::expm1(-x) - (partial - 1.0) * std::exp(-x);
+    return -math::Expm1(-x) - (partial - 1.0) * math::Exp(-x);
   }
   double term = 1.0;
   for (int k = 1; k <= n + 1; ++k) term *= x / k;
@@ -48,7 +49,7 @@ double IncompleteGammaTail(int n, double x) {
     sum += term;
     term *= x / k;
   }
-  return std::exp(-x) * sum;
+  return math::Exp(-x) * sum;
 }
 
 void RequireNanOr(std::string_view field, double v, bool positive) {
@@ -91,9 +92,9 @@ void WindConfig::Validate(std::string_view prefix) const {
 DrydenParameters DrydenParametersOf(const WindConfig& c) {
   const double h_ft = c.altitude / kFeet;
   const double base = 0.177 + 0.000823 * h_ft;
-  const double length_uv = h_ft / std::pow(base, 1.2) * kFeet;
+  const double length_uv = h_ft / math::Pow(base, 1.2) * kFeet;
   const double sigma_w = 0.1 * c.wind_at_6m;
-  const double sigma_uv = sigma_w / std::pow(base, 0.4);
+  const double sigma_uv = sigma_w / math::Pow(base, 0.4);
   const Vec3 rule_sigma(sigma_uv, sigma_uv, sigma_w);
   const Vec3 rule_length(length_uv, length_uv, c.altitude);
   DrydenParameters d{};
@@ -121,23 +122,23 @@ WindField::WindField(const WindConfig& config, double step)
 
   const double speed = parameters_.airspeed;
   const double r_u = speed * step / parameters_.length[0];
-  a_u_ = std::exp(-r_u);
-  b_u_ = std::sqrt(-std::expm1(-2.0 * r_u));
+  a_u_ = math::Exp(-r_u);
+  b_u_ = math::Sqrt(-math::Expm1(-2.0 * r_u));
   u_on_ = parameters_.sigma[0] > 0;
   stream_u_ = StreamOfName("wind.u");
 
-  const double sqrt3 = std::sqrt(3.0);
+  const double sqrt3 = math::Sqrt(3.0);
   auto build = [&](SecondOrderAxis& axis, int i, std::string_view name) {
     const double r = speed * step / parameters_.length[i];
-    const double e = std::exp(-r);
+    const double e = math::Exp(-r);
     axis.ad << e, 0.0, r * e, e;
     const double f0 = IncompleteGammaTail(0, 2.0 * r);
     const double f1 = IncompleteGammaTail(1, 2.0 * r);
     const double f2 = IncompleteGammaTail(2, 2.0 * r);
-    const double l11 = std::sqrt(2.0 * f0);
+    const double l11 = math::Sqrt(2.0 * f0);
     const double l21 = f1 / l11;
     // f2 - l21^2 = (2 f0 f2 - f1^2) / (2 f0): the determinant form keeps its digits.
-    const double l22 = std::sqrt(std::max(0.0, (2.0 * f0 * f2 - f1 * f1) / (2.0 * f0)));
+    const double l22 = math::Sqrt(std::max(0.0, (2.0 * f0 * f2 - f1 * f1) / (2.0 * f0)));
     axis.lq << l11, 0.0, l21, l22;
     axis.c << 0.5 * parameters_.sigma[i] * sqrt3, 0.5 * parameters_.sigma[i] * (1.0 - sqrt3);
     axis.on = parameters_.sigma[i] > 0;

@@ -66,10 +66,12 @@ class Buffers {
 };
 
 /// FFTW_ESTIMATE: the plan is chosen by heuristics, without timing trial runs, so the same
-/// length gets the same algorithm (and the same rounding) in every run on this machine.
+/// length gets the same algorithm (and the same rounding) in every run. FFTW_NO_SIMD: only the
+/// scalar codelets, so the algorithm and its rounding do not depend on which SIMD instruction
+/// sets the CPU has either (docs/performance.md, "The math layer").
 /// The caller holds PlannerMutex().
 fftw_plan NewPlan(std::size_t n, const Buffers& b) {
-  return fftw_plan_dft_r2c_1d(static_cast<int>(n), b.in(), b.out(), FFTW_ESTIMATE);
+  return fftw_plan_dft_r2c_1d(static_cast<int>(n), b.in(), b.out(), FFTW_ESTIMATE | FFTW_NO_SIMD);
 }
 
 fftw_plan MakePlan(std::size_t n, const Buffers& b) {

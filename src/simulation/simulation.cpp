@@ -73,16 +73,18 @@ void SimulationConfig::Validate() const {
   // The paper's model applies u instantly through its own drag: what only a rigid body has is
   // refused there rather than silently ignored.
   if (plant_model == EulerRateModel::kName) {
-    const std::string needs = "its default with plant.model = \"euler-rate\" (set plant.model = "
-                              "\"rigid-body\" for this)";
+    const std::string needs =
+        "its default with plant.model = \"euler-rate\" (set plant.model = "
+        "\"rigid-body\" for this)";
     if (!rotors.is_default()) throw ValidationError("rotors", "non-default settings", needs);
     if (!aero.is_default()) throw ValidationError("aero", "non-default settings", needs);
     if (initial.body_rates) throw ValidationError("initial.body_rates", "set", needs);
     if (initial.rotor_speeds) throw ValidationError("initial.rotor_speeds", "set", needs);
-    for (const auto& [name, v] : {std::pair{"inertia_xy", plant.inertia_xy},
-                                  std::pair{"inertia_xz", plant.inertia_xz},
-                                  std::pair{"inertia_yz", plant.inertia_yz}})
-      if (v != 0.0) throw ValidationError(std::string("plant.") + name, FormatDouble(v), "0 " + needs);
+    for (const auto& [name, v] :
+         {std::pair{"inertia_xy", plant.inertia_xy}, std::pair{"inertia_xz", plant.inertia_xz},
+          std::pair{"inertia_yz", plant.inertia_yz}})
+      if (v != 0.0)
+        throw ValidationError(std::string("plant.") + name, FormatDouble(v), "0 " + needs);
   }
   // An explicit step follows a lag faster than itself only unstably (h / tau beyond the
   // tableau's stability interval, about 2 to 2.8): such a lag is refused, not flown to nan.

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/math/scalar.hpp"
 
 namespace quadsmc::stability {
 
@@ -12,7 +13,7 @@ namespace {
 
 double Rho(const std::vector<PerturbationTerm>& terms, double t) {
   double r = 0.0;
-  for (const auto& p : terms) r += p.amplitude * std::cos(p.frequency * t + p.phase);
+  for (const auto& p : terms) r += p.amplitude * math::Cos(p.frequency * t + p.phase);
   return r;
 }
 
@@ -97,7 +98,7 @@ void ReducedSimulationOptions::Validate() const {
 ChatterScale DiscretisationChatter(double a, double b) {
   a = std::abs(a);
   b = std::abs(b);
-  const double r = a > 0.0 ? std::max(1.0, std::sqrt(b) / a) : 1.0;
+  const double r = a > 0.0 ? std::max(1.0, math::Sqrt(b) / a) : 1.0;
   return {0.5 * a * a + b * r * r, std::max(b * r, 0.25 * a * a)};
 }
 
@@ -106,7 +107,7 @@ StepAndBands ChooseStepAndBands(const ReducedSimulationOptions& o, double a, dou
   const ChatterScale c = DiscretisationChatter(a, b);
   double h = o.step;
   if (c.x2 > 0.0) h = std::min(h, o.tolerance_x2 / (kChatterMargin * c.x2));
-  if (c.x1 > 0.0) h = std::min(h, std::sqrt(o.tolerance_x1 / (kChatterMargin * c.x1)));
+  if (c.x1 > 0.0) h = std::min(h, math::Sqrt(o.tolerance_x1 / (kChatterMargin * c.x1)));
   h = std::max({h, o.min_step, horizon / o.max_steps});
   StepAndBands sb;
   sb.step = h;
@@ -123,7 +124,7 @@ ConvergenceMeasurement SimulateFrozenSuperTwisting(
   const StepAndBands sb = ChooseStepAndBands(options, g.a, g.b, span);
   auto f = [&](double t, const Vec2& x, Vec2& xdot) {
     const double sg = Sgn(x(0));
-    xdot(0) = -g.a * std::sqrt(std::abs(x(0))) * sg + x(1);  // docs/model.md §8 Eq. 12
+    xdot(0) = -g.a * math::Sqrt(std::abs(x(0))) * sg + x(1);  // docs/model.md §8 Eq. 12
     xdot(1) = -g.b * sg + Rho(perturbation, t);
   };
   ConvergenceMeasurement m = Run(f, x0, options, span, sb);

@@ -1,4 +1,5 @@
 #include "quadsmc/stability/robustness.hpp"
+#include "quadsmc/math/scalar.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -36,7 +37,7 @@ double Divisor(Axis axis, DisturbanceMode mode, const VehicleParameters& nominal
 double ComponentValue(const DisturbanceComponent& c, double t) {
   if (c.shape == DisturbanceShape::kStep) return c.amplitude;
   const double tt = c.time_shifted ? t - c.start_time : t;
-  return c.amplitude * std::sin(c.frequency * tt + c.phase);
+  return c.amplitude * math::Sin(c.frequency * tt + c.phase);
 }
 
 void AddJump(std::vector<DisturbanceJump>& jumps, double t, double change) {

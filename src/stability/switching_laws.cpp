@@ -1,4 +1,5 @@
 #include "quadsmc/stability/switching_laws.hpp"
+#include "quadsmc/math/scalar.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +14,7 @@ bool IsSwitchingLaw(ReachingLaw law) {
 
 double TerminalSlidingTime(double e_r, double beta, int p, int q) {
   const double qp = static_cast<double>(q) / p;
-  return p * std::pow(std::abs(e_r), 1.0 - qp) / (std::pow(beta, qp) * (p - q));
+  return p * math::Pow(std::abs(e_r), 1.0 - qp) / (math::Pow(beta, qp) * (p - q));
 }
 
 std::vector<SwitchingChannelReport> AnalyzeSwitchingLaw(

@@ -13,6 +13,7 @@
 #include "quadsmc/scenario/scenario.hpp"
 #include "quadsmc/sweep/random.hpp"
 #include "quadsmc/sweep/results.hpp"
+#include "quadsmc/math/scalar.hpp"
 #include "scenario/strict_reader.hpp"
 
 namespace quadsmc::sweep {
@@ -227,8 +228,8 @@ double DrawValue(const ParameterSpec& p, double u_closed, double u_open) {
       return std::clamp(p.mean + p.std_dev * z, p.min, p.max);
     }
     case DistributionKind::kLogUniform: {
-      const double la = std::log(p.min), lb = std::log(p.max);
-      return std::clamp(std::exp(la + u_closed * (lb - la)), p.min, p.max);
+      const double la = math::Log(p.min), lb = math::Log(p.max);
+      return std::clamp(math::Exp(la + u_closed * (lb - la)), p.min, p.max);
     }
     case DistributionKind::kRelative:
       return p.nominal * (1.0 + p.percent / 100.0 * (2.0 * u_closed - 1.0));

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/math/scalar.hpp"
 
 namespace quadsmc {
 namespace {
@@ -19,7 +20,7 @@ ReferenceSample Sample(const PaperTrajectory& r, double t) {
   // fixed.
   ReferenceSample s;
   const double w = r.angular_frequency, A = r.amplitude;
-  const double sn = std::sin(w * t), cs = std::cos(w * t);
+  const double sn = math::Sin(w * t), cs = math::Cos(w * t);
   s.position = Vec3(A * sn, A * cs, t >= r.step_time ? r.step_height : 0.0);
   s.velocity = Vec3(A * w * cs, -A * w * sn, 0.0);
   s.acceleration = Vec3(-A * w * w * sn, -A * w * w * cs, 0.0);
@@ -37,7 +38,7 @@ ReferenceSample Sample(const HoverReference& r, double /*t*/) {
 ReferenceSample Sample(const HelixReference& r, double t) {
   ReferenceSample s;
   const double w = r.angular_frequency, R = r.radius, a = w * t + r.phase;
-  const double sn = std::sin(a), cs = std::cos(a);
+  const double sn = math::Sin(a), cs = math::Cos(a);
   s.position = r.center + Vec3(R * cs, R * sn, r.climb_rate * t);
   s.velocity = Vec3(-R * w * sn, R * w * cs, r.climb_rate);
   s.acceleration = Vec3(-R * w * w * cs, -R * w * w * sn, 0.0);
@@ -49,8 +50,8 @@ ReferenceSample Sample(const FigureEightReference& r, double t) {
   // Gerono lemniscate: x = a sin(w t), y = b sin(w t) cos(w t) = (b/2) sin(2 w t).
   ReferenceSample s;
   const double w = r.angular_frequency, a = r.amplitude_x, b = r.amplitude_y;
-  const double s1 = std::sin(w * t), c1 = std::cos(w * t);
-  const double s2 = std::sin(2 * w * t), c2 = std::cos(2 * w * t);
+  const double s1 = math::Sin(w * t), c1 = math::Cos(w * t);
+  const double s2 = math::Sin(2 * w * t), c2 = math::Cos(2 * w * t);
   s.position = r.center + Vec3(a * s1, 0.5 * b * s2, 0.0);
   s.velocity = Vec3(a * w * c1, b * w * c2, 0.0);
   s.acceleration = Vec3(-a * w * w * s1, -2.0 * b * w * w * s2, 0.0);

@@ -8,6 +8,7 @@
 #include "quadsmc/common/types.hpp"
 #include "quadsmc/control/angle_differentiator.hpp"
 #include "quadsmc/control/controller_config.hpp"
+#include "quadsmc/control/desired_attitude.hpp"
 #include "quadsmc/control/reaching_laws.hpp"
 #include "quadsmc/model/euler_rate_coefficients.hpp"
 #include "quadsmc/model/vehicle_measurement.hpp"
@@ -55,10 +56,48 @@ inline T TerminalSlidingChannel(double beta, double ratio, const T& e, const T& 
   // the limit, as 2 - p/q > 0).
   const T a = math::Abs(edot), sg = Sgn(edot);
   const T a_ratio = math::Pow(a, ratio);
-  const T a_rest = a_ratio > 0.0 ? a * a / a_ratio : T(0.0);
+  const T a_rest = math::Select(a_ratio > 0.0, a * a / a_ratio, T(0.0));
   s = e + a_ratio * sg / beta;
   term = reach(s);
   return -(beta / ratio) * a_rest * sg + feedforward + term.r;
+}
+
+/// The reaching term of channel i for the law chosen at compile time (§7), for scalar T.
+template <ReachingLaw kLaw, class T>
+inline ReachingTermT<T> ReachOfLaw(const ControllerConfig& c, const AsosmcChannel& a, int i,
+                                   const T& s, const T& z) {
+  if constexpr (kLaw == ReachingLaw::kCsmc) {
+    return CsmcReaching(s, c.switching_gain[i]);
+  } else if constexpr (kLaw == ReachingLaw::kSosmc) {
+    return SuperTwistingReaching(s, z, c.alpha[i], c.gamma[i]);
+  } else if constexpr (kLaw == ReachingLaw::kCsmcBoundaryLayer) {
+    return BoundaryLayerReaching(s, c.switching_gain[i], c.boundary_layer[i]);
+  } else if constexpr (kLaw == ReachingLaw::kNtsmc) {
+    return CsmcReaching(s, c.switching_gain[i]);
+  } else {
+    return AsosmcReaching(s, z, a);
+  }
+}
+
+/// Wraps every lane of an angle to [-pi, pi) (docs/model.md §1): WrapAngle for double, lane by
+/// lane for a batch (a fmod a lane; the yaw error is one per evaluation).
+inline double WrapAngleOf(double a) { return WrapAngle(a); }
+template <class T>
+inline T WrapAngleOf(const T& a) {
+  T r = a;
+  for (int l = 0; l < T::kLanes; ++l) r.set(l, WrapAngle(a[l]));
+  return r;
+}
+
+/// z <- z + Ts z' when every component of the result is finite (§14 step 6, PX4 habit), for
+/// scalar T: a batch commits lane by lane.
+template <class T, class Z, class R>
+inline void CommitIntegral(Z& integral, double control_period, const R& rate) {
+  T next[kNumAxes];
+  auto finite = math::IsFinite(next[0] = integral[0] + control_period * rate[0]);
+  for (int i = 1; i < kNumAxes; ++i)
+    finite = finite & math::IsFinite(next[i] = integral[i] + control_period * rate[i]);
+  for (int i = 0; i < kNumAxes; ++i) integral[i] = math::Select(finite, next[i], T(integral[i]));
 }
 
 /// Position sliding surfaces -> u_x, u_y, u_z -> desired roll and pitch (Eq. 4) and thrust u1 ->
@@ -121,6 +160,17 @@ class CascadeController {
   const Vec6& integral() const { return integral_; }
   const ControllerConfig& config() const { return config_; }
 
+  /// The law's evaluation for scalar T (double here; a SIMD batch where samples fly in lanes,
+  /// with their own differentiators and integral states, and this controller's constants).
+  /// `m` has position, velocity, euler, euler_rates (indexable) and trig (EulerTrigT<T>); `out`
+  /// has u, integral_rate and the telemetry fields of ControlOutput, all indexable. Pure but for
+  /// the yaw-trigonometry cache; no allocation.
+  template <ReachingLaw kLaw, class T, class M, class Z, class O>
+  [[gnu::always_inline]] inline void EvaluateLawT(double t, const M& m, const ReferenceSample& ref,
+                                                  const Z& integral, O& out,
+                                                  const AngleDifferentiatorT<T>& roll_diff,
+                                                  const AngleDifferentiatorT<T>& pitch_diff) const;
+
  private:
   /// cos and sin of the reference yaw, recomputed only when its bits change (the yaw of every
   /// reference kind is a constant: one sincos a run instead of one per evaluation). A cache of
@@ -151,12 +201,94 @@ class CascadeController {
   AsosmcChannel asosmc_[kNumAxes];
   double min_uz_;
   mutable YawTrigCache yaw_trig_;
-
-  // The law's evaluation, one instance per reaching law (the switch on the law is taken once
-  // per evaluation, not once per channel).
-  template <ReachingLaw kLaw>
-  void EvaluateLaw(double t, const VehicleMeasurement& m, const ReferenceSample& ref,
-                   const Vec6& integral, ControlOutput& out) const;
 };
+
+template <ReachingLaw kLaw, class T, class M, class Z, class O>
+inline void CascadeController::EvaluateLawT(double t, const M& m, const ReferenceSample& ref,
+                                            const Z& integral, O& out,
+                                            const AngleDifferentiatorT<T>& roll_diff,
+                                            const AngleDifferentiatorT<T>& pitch_diff) const {
+  const ControllerConfig& c = config_;
+  auto& tel = out.telemetry;
+  for (int i = 0; i < kNumAxes; ++i) tel.integral[i] = integral[i];
+  const bool literal_error = c.error_term == EquivalentErrorTerm::kPaperLiteral;
+  const double terminal_ratio = c.TerminalRatio();
+
+  // One channel of §6, with its telemetry.
+  auto channel = [&](int i, const T& e, const T& edot, const T& feedforward) {
+    T s;
+    ReachingTermT<T> r;
+    const T z = integral[i];
+    const auto reach = [&](const T& si) { return ReachOfLaw<kLaw, T>(c, asosmc_[i], i, si, z); };
+    T bracket;
+    if constexpr (kLaw == ReachingLaw::kNtsmc)
+      bracket = TerminalSlidingChannel(c.terminal_beta[i], terminal_ratio, e, edot, feedforward,
+                                       reach, s, r);
+    else
+      bracket =
+          SlidingChannel(c.surface_slope[i], literal_error, e, edot, feedforward, reach, s, r);
+    tel.sliding[i] = s;
+    tel.mu1[i] = r.mu1;
+    tel.mu2[i] = r.mu2;
+    out.integral_rate[i] = r.integral_rate;
+    return bracket;
+  };
+
+  // 1-2. Position channels -> virtual inputs (§14 steps 1-2).
+  const double mass = nominal_.mass;
+  T uv[3];
+  for (int i = 0; i < 3; ++i) {
+    const T e = m.position[i] - ref.position[i];
+    const T edot = m.velocity[i] - ref.velocity[i];
+    const T ff = ref.acceleration[i] + k_.drag_per_mass[i] * m.velocity[i] +
+                 (i == kZ ? nominal_.gravity : 0.0);
+    uv[i] = mass * channel(i, e, edot, ff);
+  }
+  uv[2] = math::Max(uv[2], T(min_uz_));  // §4 guard: u_z > 0 before the arctangents
+  for (int i = 0; i < 3; ++i) tel.virtual_inputs[i] = uv[i];
+
+  // 3. Desired attitude (Eq. 4), theta_d first, and its derivatives.
+  const double psi_d = ref.yaw;
+  double cos_yaw_d, sin_yaw_d;
+  yaw_trig_.Get(psi_d, cos_yaw_d, sin_yaw_d);
+  T roll_d, pitch_d;
+  DesiredTiltWithYawTrig(uv, cos_yaw_d, sin_yaw_d, roll_d, pitch_d);
+  if (c.angle_limits == AngleLimitMode::kSaturate) {
+    roll_d = math::Clamp(roll_d, -c.max_desired_tilt, c.max_desired_tilt);
+    pitch_d = math::Clamp(pitch_d, -c.max_desired_tilt, c.max_desired_tilt);
+  }
+  tel.desired_euler[0] = roll_d;
+  tel.desired_euler[1] = pitch_d;
+  tel.desired_euler[2] = psi_d;
+  tel.roll_derivative = roll_diff.Estimate(roll_d, t);
+  tel.pitch_derivative = pitch_diff.Estimate(pitch_d, t);
+
+  // 4. Thrust u1 = u_z / (c phi c theta) (§4, §13 item 14).
+  T u1;
+  if (c.thrust_angles == ThrustAngles::kNorm) {
+    u1 = math::Sqrt(uv[0] * uv[0] + uv[1] * uv[1] + uv[2] * uv[2]);
+  } else {
+    T cc = c.thrust_angles == ThrustAngles::kDesired ? T(math::Cos(roll_d) * math::Cos(pitch_d))
+                                                     : T(m.trig.cos_phi * m.trig.cos_theta);
+    if (c.guards.enabled) cc = math::Max(cc, T(c.guards.min_tilt_cosine));
+    u1 = uv[2] / cc;
+  }
+
+  // 5. Attitude channels -> u2, u3, u4 (§6 rows roll, pitch, yaw).
+  const T p = m.euler_rates[0], q = m.euler_rates[1], r = m.euler_rates[2];
+  const T u2 = k_.roll_scale *
+               channel(kRoll, m.euler[0] - roll_d, p - tel.roll_derivative.first,
+                       tel.roll_derivative.second - k_.roll_coupling * q * r + k_.roll_drag * p);
+  const T u3 = k_.pitch_scale *
+               channel(kPitch, m.euler[1] - pitch_d, q - tel.pitch_derivative.first,
+                       tel.pitch_derivative.second - k_.pitch_coupling * p * r + k_.pitch_drag * q);
+  const T u4 =
+      k_.yaw_scale * channel(kYaw, WrapAngleOf(m.euler[2] - psi_d), r - ref.yaw_rate,
+                             ref.yaw_acceleration - k_.yaw_coupling * p * q + k_.yaw_drag * r);
+  out.u[0] = u1;
+  out.u[1] = u2;
+  out.u[2] = u3;
+  out.u[3] = u4;
+}
 
 }  // namespace quadsmc

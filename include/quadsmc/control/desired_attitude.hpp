@@ -16,8 +16,8 @@ struct DesiredTilt {
 
 /// Eq. 3: (u_x, u_y, u_z) = u1 R e_z for thrust u1 and attitude (phi, theta, psi).
 inline Vec3 VirtualInputsFromThrust(double u1, double phi, double theta, double psi) {
-  const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta), st = std::sin(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
+  const double cf = math::Cos(phi), sf = math::Sin(phi), ct = math::Cos(theta), st = math::Sin(theta);
+  const double cp = math::Cos(psi), sp = math::Sin(psi);
   return {u1 * (cf * st * cp + sf * sp), u1 * (cf * st * sp - sf * cp), u1 * cf * ct};
 }
 
@@ -33,10 +33,10 @@ inline void DesiredTiltWithYawTrig(const V& u_virtual, double cos_yaw, double si
 /// Eq. 4: theta_d = atan[(u_x c psi_d + u_y s psi_d)/u_z], then
 /// phi_d = atan[c theta_d (u_x s psi_d - u_y c psi_d)/u_z]. Needs u_z > 0 (guarded by the caller).
 inline DesiredTilt DesiredTiltFromVirtualInputs(const Vec3& u_virtual, double psi_d) {
-  const double cp = std::cos(psi_d), sp = std::sin(psi_d);
-  const double pitch = std::atan((u_virtual.x() * cp + u_virtual.y() * sp) / u_virtual.z());
+  const double cp = math::Cos(psi_d), sp = math::Sin(psi_d);
+  const double pitch = math::Atan((u_virtual.x() * cp + u_virtual.y() * sp) / u_virtual.z());
   const double roll =
-      std::atan(std::cos(pitch) * (u_virtual.x() * sp - u_virtual.y() * cp) / u_virtual.z());
+      math::Atan(math::Cos(pitch) * (u_virtual.x() * sp - u_virtual.y() * cp) / u_virtual.z());
   return {roll, pitch};
 }
 

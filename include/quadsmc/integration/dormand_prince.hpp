@@ -19,6 +19,8 @@
 #include <cmath>
 #include <limits>
 
+#include "quadsmc/math/scalar.hpp"
+
 namespace quadsmc {
 
 struct DormandPrinceOptions {
@@ -84,9 +86,9 @@ DormandPrinceResult IntegrateDormandPrince(F& f, double t0, double t1, State& x,
           o.absolute_tolerance + o.relative_tolerance * std::max(std::abs(x[i]), std::abs(y[i]));
       norm += (err[i] / sc) * (err[i] / sc);
     }
-    norm = std::sqrt(norm / static_cast<double>(x.size()));
+    norm = math::Sqrt(norm / static_cast<double>(x.size()));
     if (!std::isfinite(norm)) break;
-    const double factor = std::clamp(0.9 * std::pow(std::max(norm, 1e-10), -0.2), 0.2, 5.0);
+    const double factor = std::clamp(0.9 * math::Pow(std::max(norm, 1e-10), -0.2), 0.2, 5.0);
     if (norm <= 1.0) {
       t = last ? t1 : t + h;
       x = y;

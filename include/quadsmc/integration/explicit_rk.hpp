@@ -3,7 +3,8 @@
 ///
 /// One stepping routine serves every method; each method is a small `final` tableau type whose
 /// comment gives its Butcher tableau and order (Drake habit). The stages are unrolled at compile
-/// time over fixed-size Eigen states: no allocation, no virtual call.
+/// time over fixed-size states (Eigen vectors, or arrays of SIMD batches): no allocation, no
+/// virtual call.
 
 #include <array>
 #include <cstddef>
@@ -68,6 +69,17 @@ struct RkWorkspace {
 };
 
 namespace detail {
+/// dst += factor * src, element by element: an Eigen vector's expression, or the same loop over
+/// any indexable fixed-size state (a state of SIMD batches). The same operations either way.
+template <class State>
+[[gnu::always_inline]] inline void AddScaled(State& dst, double factor, const State& src) {
+  if constexpr (requires { dst.noalias(); }) {
+    dst.noalias() += factor * src;
+  } else {
+    for (std::size_t i = 0; i < dst.size(); ++i) dst[i] += factor * src[i];
+  }
+}
+
 template <class Tableau, class State, class F, std::size_t... I>
 inline void RkStepImpl(F& f, double t, double h, State& x, RkWorkspace<Tableau, State>& w,
                        std::index_sequence<I...>) {
@@ -79,13 +91,13 @@ inline void RkStepImpl(F& f, double t, double h, State& x, RkWorkspace<Tableau, 
     } else {
       w.stage = x;
       for (std::size_t j = 0; j < i; ++j) {
-        if (Tableau::a[i][j] != 0.0) w.stage.noalias() += (h * Tableau::a[i][j]) * w.k[j];
+        if (Tableau::a[i][j] != 0.0) AddScaled(w.stage, h * Tableau::a[i][j], w.k[j]);
       }
       f(t + Tableau::c[i] * h, w.stage, w.k[i]);
     }
   };
   (stage(std::integral_constant<std::size_t, I>{}), ...);
-  for (std::size_t i = 0; i < sizeof...(I); ++i) x.noalias() += (h * Tableau::b[i]) * w.k[i];
+  for (std::size_t i = 0; i < sizeof...(I); ++i) AddScaled(x, h * Tableau::b[i], w.k[i]);
 }
 }  // namespace detail
 

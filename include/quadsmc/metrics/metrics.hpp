@@ -22,6 +22,7 @@ struct MetricWindow {
   std::string name;
   double t_start = 0.0;
   double t_end = std::numeric_limits<double>::infinity();
+  bool operator==(const MetricWindow&) const = default;
 };
 
 /// z-step characteristics: the step of height `height` at `time`, judged on [time, end).
@@ -30,6 +31,7 @@ struct StepSpec {
   double time = 1.0;    ///< [s]
   double height = 1.5;  ///< [m], reference level after the step
   double end = 30.0;    ///< [s], end of the judged interval (the disturbance onset)
+  bool operator==(const StepSpec&) const = default;
 };
 
 struct MetricsConfig {
@@ -39,6 +41,7 @@ struct MetricsConfig {
   double settling_band = 0.02;  ///< settling band, fraction of the step height
 
   void Validate(double duration) const;
+  bool operator==(const MetricsConfig&) const = default;
 };
 
 /// "whole" [0, T]; with a disturbance onset inside (0, T): "before_disturbance" [0, onset) and

@@ -23,11 +23,12 @@ namespace quadsmc {
 /// u = (u1, u2, u3, u4), omega the signed rotor-speed sum, d the disturbance (§10), `wind` the
 /// world-frame wind velocity (the translational drag acts on the air-relative velocity,
 /// docs/realism.md). Any containers indexable by [i] with elements of T. Pure, no allocation.
-template <class T, class X, class U, class D, class W, class XDot>
-[[gnu::always_inline]] inline void EulerRateRightHandSide(const EulerRateCoefficients& k,
-                                                          const X& x, const EulerTrigT<T>& trig,
-                                                          const U& u, const T& omega, const D& d,
-                                                          const W& wind, XDot& xdot) {
+/// `k` is an EulerRateCoefficients, or the same fields with one value per lane.
+template <class T, class K, class X, class U, class D, class W, class XDot>
+[[gnu::always_inline]] inline void EulerRateRightHandSide(const K& k, const X& x,
+                                                          const EulerTrigT<T>& trig, const U& u,
+                                                          const T& omega, const D& d, const W& wind,
+                                                          XDot& xdot) {
   const T vx = x[6], vy = x[7], vz = x[8];
   const T p = x[9], q = x[10], r = x[11];
   const T sf = trig.sin_phi, cf = trig.cos_phi;
@@ -53,6 +54,21 @@ template <class T, class X, class U, class D, class W, class XDot>
   xdot[10] = p * r * k.pitch_coupling + k.pitch_gyro * p * omega + k.pitch_input * u[2] -
              k.pitch_drag * q + dd[4];
   xdot[11] = p * q * k.yaw_coupling + k.yaw_input * u[3] - k.yaw_drag * r + dd[5];
+}
+
+/// The mixer inverse of docs/model.md §3 for scalar T: w_i = sqrt(max((M^-1 u)_i, 0)) and the
+/// signed sum omega = sum_i spin_i w_i, each sum taken left to right (so a lane of a batch and
+/// a flight alone add in the same order). `inverse(i, j)` and `spin[i]` are the mixer's, or the
+/// same with one value per lane.
+template <class T, class M, class S, class U, class W>
+[[gnu::always_inline]] inline void RotorSpeedsAndSum(const M& inverse, const S& spin, const U& u,
+                                                     W& speeds, T& omega) {
+  for (int i = 0; i < 4; ++i) {
+    const T w2 =
+        inverse(i, 0) * u[0] + inverse(i, 1) * u[1] + inverse(i, 2) * u[2] + inverse(i, 3) * u[3];
+    speeds[i] = math::Sqrt(math::Max(w2, T(0.0)));
+  }
+  omega = spin[0] * speeds[0] + spin[1] * speeds[1] + spin[2] * speeds[2] + spin[3] * speeds[3];
 }
 
 /// The plant of docs/model.md §2: states X = [x y z phi theta psi], p = phi', q = theta',

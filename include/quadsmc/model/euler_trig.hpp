@@ -17,16 +17,13 @@ struct EulerTrigT {
 };
 using EulerTrig = EulerTrigT<double>;
 
-/// The sines and cosines of (phi, theta, psi) [rad] (GCC turns each pair into one sincos call).
+/// The sines and cosines of (phi, theta, psi) [rad], one SinCos per angle.
 template <class T>
 inline EulerTrigT<T> EulerTrigOf(const T& phi, const T& theta, const T& psi) {
   EulerTrigT<T> e;
-  e.sin_phi = math::Sin(phi);
-  e.cos_phi = math::Cos(phi);
-  e.sin_theta = math::Sin(theta);
-  e.cos_theta = math::Cos(theta);
-  e.sin_psi = math::Sin(psi);
-  e.cos_psi = math::Cos(psi);
+  math::SinCos(phi, e.sin_phi, e.cos_phi);
+  math::SinCos(theta, e.sin_theta, e.cos_theta);
+  math::SinCos(psi, e.sin_psi, e.cos_psi);
   return e;
 }
 

@@ -40,6 +40,7 @@ struct VehicleParameters {
   /// leading minor, or the determinant, is not positive).
   /// Field names are prefixed with `prefix` ("vehicle.mass", or "plant.mass" for the plant).
   void Validate(std::string_view prefix = "vehicle") const;
+  bool operator==(const VehicleParameters&) const = default;
 };
 
 /// Table 1 exactly as printed in the paper (the default preset, docs/model.md §9).

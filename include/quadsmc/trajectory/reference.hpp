@@ -25,12 +25,14 @@ struct PaperTrajectory {
   double step_height = 1.5;        ///< H [m]
   double step_time = 1.0;          ///< t_s [s] (docs/model.md §13 item 19)
   double yaw = 0.0;                ///< psi_d [rad]
+  bool operator==(const PaperTrajectory&) const = default;
 };
 
 /// Hold a point.
 struct HoverReference {
   Vec3 position = Vec3(0, 0, 1);  ///< [m]
   double yaw = 0.0;               ///< [rad]
+  bool operator==(const HoverReference&) const = default;
 };
 
 /// Constant-speed circle (climb_rate = 0) or helix about `center`:
@@ -42,6 +44,7 @@ struct HelixReference {
   double climb_rate = 0.0;         ///< [m/s]
   double phase = 0.0;              ///< [rad]
   double yaw = 0.0;                ///< [rad]
+  bool operator==(const HelixReference&) const = default;
 };
 
 /// Figure-eight (lemniscate of Gerono): x = cx + a sin(w t), y = cy + b sin(w t) cos(w t).
@@ -51,6 +54,7 @@ struct FigureEightReference {
   double amplitude_y = 2.0;        ///< b [m] (the lateral half-width is b/2)
   double angular_frequency = 0.5;  ///< w [rad/s]
   double yaw = 0.0;                ///< [rad]
+  bool operator==(const FigureEightReference&) const = default;
 };
 
 using ReferenceSpec =

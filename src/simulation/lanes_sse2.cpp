@@ -1,0 +1,18 @@
+// The lane kernel for SSE2 (every x86-64 CPU): math::Batch<N> as N/2 SSE2 vectors.
+#include "lane_loop.hpp"
+
+namespace quadsmc::lanes {
+
+std::vector<RunResult> FlySse2(int lanes, const SimulationConfig* experiments,
+                               const ControllerConfig& controller) {
+  switch (lanes) {
+    case 2:
+      return FlyBatch<2>(experiments, controller);
+    case 4:
+      return FlyBatch<4>(experiments, controller);
+    default:
+      return FlyBatch<8>(experiments, controller);
+  }
+}
+
+}  // namespace quadsmc::lanes
