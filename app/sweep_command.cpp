@@ -12,6 +12,7 @@
 #include "output_writers.hpp"
 #include "plot_step.hpp"
 #include "quadsmc/common/validation.hpp"
+#include "quadsmc/simulation/lanes.hpp"
 #include "quadsmc/sweep/sweep.hpp"
 
 namespace quadsmc::cli {
@@ -38,6 +39,18 @@ std::string DropText(const std::filesystem::path& journal, const sweep::JournalD
 
 }  // namespace
 
+namespace {
+
+/// --lanes: "auto" is 0 (SweepOptions::lanes).
+int ParseLanes(const std::string& text) {
+  if (text == "auto") return 0;
+  for (int n : {1, 2, 4, 8})
+    if (text == std::to_string(n)) return n;
+  throw sweep::SweepUsageError("--lanes " + text + ": expected auto, 1, 2, 4 or 8");
+}
+
+}  // namespace
+
 CLI::App* AddSweepCommand(CLI::App& app, SweepCommandOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "sweep",
@@ -47,6 +60,10 @@ CLI::App* AddSweepCommand(CLI::App& app, SweepCommandOptions& o) {
       ->required();
   cmd->add_option("-t,--threads", o.threads, "worker threads (default: every core)")
       ->check(CLI::Range(1u, 4096u));
+  cmd->add_option("--lanes", o.lanes,
+                  "flights a batch of SIMD lanes holds: auto (the widest this CPU runs), 1 (each "
+                  "flight alone), 2, 4 or 8; the outputs are the same bytes for every value")
+      ->default_str("auto");
   cmd->add_option("--shard", o.shard, "run the i-th of N slices: samples k with k % N == i")
       ->default_str("0/1");
   cmd->add_option("-o,--out", o.out_dir,
@@ -74,6 +91,7 @@ int SweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& 
     sweep::SweepOptions options;
     options.shard = sweep::ParseShard(o.shard);
     options.threads = o.threads;
+    options.lanes = ParseLanes(o.lanes);
     options.fsync = o.fsync;
     options.out = o.out_dir.empty() ? sweep::DefaultSweepDirectory(plan, options.shard)
                                     : std::filesystem::path(o.out_dir);
@@ -126,14 +144,15 @@ int SweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& 
       out << sweep::SummaryTable(r.summary, plan.spec);
       const unsigned threads = o.threads ? o.threads : std::thread::hardware_concurrency();
       char buf[200];
-      std::snprintf(buf, sizeof buf,
-                    "\n%llu samples flown, %llu resumed from the journal; %.1f s on %u threads "
-                    "(%.0f flights/s)\n",
-                    static_cast<unsigned long long>(r.ran),
-                    static_cast<unsigned long long>(r.resumed), r.wall_s, threads,
-                    r.wall_s > 0
-                        ? static_cast<double>(r.ran * plan.layout.controllers.size()) / r.wall_s
-                        : 0.0);
+      std::snprintf(
+          buf, sizeof buf,
+          "\n%llu samples flown, %llu resumed from the journal; %.1f s on %u threads, "
+          "%d lanes (%s) (%.0f flights/s)\n",
+          static_cast<unsigned long long>(r.ran), static_cast<unsigned long long>(r.resumed),
+          r.wall_s, threads, sweep::EffectiveLanes(options.lanes),
+          std::string(LaneKernelName(FastestLaneKernel())).c_str(),
+          r.wall_s > 0 ? static_cast<double>(r.ran * plan.layout.controllers.size()) / r.wall_s
+                       : 0.0);
       out << buf << "Wrote " << options.out.string()
           << "/{samples.csv, summary.json, sweep.json} (shard " << options.shard.Text() << ")\n";
     }

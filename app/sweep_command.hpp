@@ -12,6 +12,7 @@ namespace quadsmc::cli {
 struct SweepCommandOptions {
   std::string file;
   unsigned threads = 0;                ///< --threads; 0 = every core
+  std::string lanes = "auto";          ///< --lanes: auto, 1, 2, 4 or 8
   std::string shard = "0/1";           ///< --shard i/N
   std::string out_dir;                 ///< --out; "" = out/<scenario name>-sweep[/shard-i-of-N]
   std::vector<std::string> overrides;  ///< --set key.path=value (sweep.* keys included)

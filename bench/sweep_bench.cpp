@@ -1,7 +1,8 @@
 // Sweep throughput: paper flights per second through the whole sweep machinery (draw,
 // override, validate, fly every controller without a log, journal append), on 1 and 2 threads.
 // One iteration = one sweep of kSamples samples into a fresh folder; flights = samples x 3.
-// Targets from the issue: 2 threads >= 1.8x one thread, >= 900 flights/s in total.
+// Targets from the issue: 2 threads >= 1.8x one thread, >= 900 flights/s in total. BM_SweepLanes:
+// the same sweep flown in SIMD lanes (docs/performance.md, "Flights in lanes").
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -72,6 +73,40 @@ void BM_Sweep(benchmark::State& st) {
 BENCHMARK(BM_Sweep)
     ->ArgsProduct({{0, 1}, {1, 2}})
     ->ArgNames({"scenario", "threads"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// The robustness sweep on one thread with every --lanes value (1: every flight alone, the
+/// scalar path): the lanes' speed-up is the ratio of flights_per_s in one run.
+void BM_SweepLanes(benchmark::State& st) {
+  const sweep::SweepPlan& plan = Plan(1);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("quadsmc-sweep-lanes-bench-" + std::to_string(::getpid()));
+  sweep::SweepOptions o;
+  o.threads = 1;
+  o.lanes = static_cast<int>(st.range(0));
+  o.out = dir;
+  std::uint64_t flights = 0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    std::filesystem::remove_all(dir);
+    st.ResumeTiming();
+    const sweep::SweepOutcome r = sweep::RunSweep(plan, o);
+    flights += r.ran * plan.layout.controllers.size();
+    benchmark::DoNotOptimize(r.summary.controllers.data());
+  }
+  std::filesystem::remove_all(dir);
+  st.SetLabel("paper-robustness, 1 thread, " + std::to_string(sweep::EffectiveLanes(o.lanes)) +
+              " lanes");
+  st.counters["flights_per_s"] =
+      benchmark::Counter(static_cast<double>(flights), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SweepLanes)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->ArgName("lanes")
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

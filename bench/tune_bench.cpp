@@ -42,8 +42,8 @@ void BM_TuneAgainstSweep(benchmark::State& st) {
   static const std::string text = ScenarioText();
   static const sweep::SweepPlan sweep_plan = sweep::PlanSweep(text, "paper-sosmc.toml");
   static const tune::TunePlan tune_plan = tune::PlanTune(text, "paper-sosmc.toml");
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("quadsmc-tune-bench-" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("quadsmc-tune-bench-" + std::to_string(::getpid()));
   std::uint64_t flights = 0;
   for (auto _ : st) {
     st.PauseTiming();
@@ -67,9 +67,15 @@ void BM_TuneAgainstSweep(benchmark::State& st) {
   }
   std::filesystem::remove_all(dir);
   st.SetLabel(tune ? "tune: evaluations (+2 comparison flights)" : "sweep: flights");
-  st.counters["per_s"] = benchmark::Counter(static_cast<double>(flights), benchmark::Counter::kIsRate);
+  st.counters["per_s"] =
+      benchmark::Counter(static_cast<double>(flights), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_TuneAgainstSweep)->Arg(0)->Arg(1)->ArgName("tune")->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TuneAgainstSweep)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("tune")
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace quadsmc::bench

@@ -1,7 +1,7 @@
 # The core library: model, control, integration, trajectory, disturbance, environment (wind),
 # sensors, simulation, metrics, stability. It never reads files (PX4 habit): scenario files are
 # read by src/scenario.
-set(QUADSMC_CORE_CONCERNS common model control integration trajectory disturbance environment
+set(QUADSMC_CORE_CONCERNS common math model control integration trajectory disturbance environment
     sensors simulation metrics stability)
 set(QUADSMC_CORE_SOURCES)
 foreach(concern IN LISTS QUADSMC_CORE_CONCERNS)
@@ -21,6 +21,8 @@ quadsmc_set_warnings(quadsmc)
 # for every file), run only where the CPU has AVX (LaneKernelRuns). Eigen's alignment stays the
 # baseline's 16 bytes, so every type the kernel shares with the rest of the library (configs,
 # results) has one layout.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/math/packed_avx.cpp
+                            PROPERTIES COMPILE_OPTIONS "-mavx")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/simulation/lanes_avx.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx"
                             COMPILE_DEFINITIONS "EIGEN_MAX_STATIC_ALIGN_BYTES=16;EIGEN_MAX_ALIGN_BYTES=16")

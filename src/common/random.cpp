@@ -97,8 +97,8 @@ double NormalUpperQuantile(double q) {
   return -NormalQuantile(q);
 }
 
-double NormalCdf(double x) { return 0.5 * std::erfc(-x * 0.70710678118654752440); }
+double NormalCdf(double x) { return 0.5 * math::Erfc(-x * 0.70710678118654752440); }
 
-double NormalUpperTail(double x) { return 0.5 * std::erfc(x * 0.70710678118654752440); }
+double NormalUpperTail(double x) { return 0.5 * math::Erfc(x * 0.70710678118654752440); }
 
 }  // namespace quadsmc

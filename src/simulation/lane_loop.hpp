@@ -96,7 +96,11 @@ class LaneLoop {
       specs.push_back(experiments[l].disturbance);
     }
     disturbance_ = DisturbanceEvaluatorT<T>(specs.data());
-    for (int l = 0; l < N; ++l) Pack(l);
+    for (int l = 0; l < N; ++l) {
+      Pack(l);
+      max_tilt_.set(l, experiments[l].limits.max_tilt);
+      max_position_.set(l, experiments[l].limits.max_position);
+    }
   }
 
   /// Flies every lane to its end or its divergence; one result per lane.
@@ -221,12 +225,23 @@ class LaneLoop {
       first_stage = true;
       ExplicitRkStep<Tableau>(f, static_cast<double>(k) * h, h, x_, ws);
       const double t = static_cast<double>(k + 1) * h;
-      for (int l = 0; l < N; ++l)
-        if (active_[l] && Diverged(l, t)) --running;
+      if (MaybeDiverged())
+        for (int l = 0; l < N; ++l)
+          if (active_[l] && Diverged(l, t)) --running;
       ++k;
       m_ = Measure(x_);
       major_step(t);
     }
+  }
+
+  // Whether any lane's state may be beyond its limits (non-finite, a tilt or a position beyond
+  // them): one vector test a step; the lane-by-lane check of EulerRateModel::Check runs only then.
+  bool MaybeDiverged() const {
+    auto beyond = !math::IsFinite(x_[0]);
+    for (int i = 1; i < kStateSize; ++i) beyond = beyond | !math::IsFinite(x_[i]);
+    for (int i : {3, 4}) beyond = beyond | (max_tilt_ < math::Abs(x_[i]));
+    for (int i = 0; i < 3; ++i) beyond = beyond | (max_position_ < math::Abs(x_[i]));
+    return beyond.any();
   }
 
   // ClosedLoop::Stop for lane l: masks the lane from t on when its state is beyond the limits.
@@ -244,35 +259,20 @@ class LaneLoop {
     return true;
   }
 
-  // ClosedLoop::RecordMajorStep for lane l: its row into its metrics.
+  // ClosedLoop::RecordMajorStep for lane l: the fields of its row that the metrics read (t, the
+  // errors, u and z: MetricsAccumulator::Add; a lane keeps no log), computed as the row's.
   void Record(int l, double t, std::size_t k, const ReferenceSample& ref) {
     LogRow& row = row_;
-    const LaneTelemetry<T>& tel = out_.telemetry;
     row.t = t;
     for (int i = 0; i < 3; ++i) {
       row.position[i] = m_.position[i][l];
-      row.euler[i] = m_.euler[i][l];
-      row.velocity[i] = m_.velocity[i][l];
-      row.euler_rates[i] = m_.euler_rates[i][l];
-      row.ref_position[i] = ref.position[i];
-      row.ref_velocity[i] = ref.velocity[i];
-      row.desired_euler[i] = tel.desired_euler[i][l];
+      row.error[i] = row.position[i] - ref.position[i];
     }
-    for (int i = 0; i < kNumAxes; ++i) {
-      row.controller[CascadeController::kSlidingColumn + i] = tel.sliding[i][l];
-      row.controller[CascadeController::kIntegralColumn + i] = tel.integral[i][l];
-      row.controller[CascadeController::kMu1Column + i] = tel.mu1[i][l];
-      row.controller[CascadeController::kMu2Column + i] = tel.mu2[i][l];
-    }
-    for (int i = 0; i < 3; ++i) row.error[i] = row.position[i] - ref.position[i];
-    row.error[3] = row.euler[0] - row.desired_euler[0];
-    row.error[4] = row.euler[1] - row.desired_euler[1];
-    row.error[5] = WrapAngle(row.euler[2] - row.desired_euler[2]);
-    for (int i = 0; i < 4; ++i) {
-      row.u[i] = out_.u[i][l];
-      row.rotor_speeds[i] = input_.rotor_speeds[i][l];
-    }
-    for (int i = 0; i < 6; ++i) row.disturbance[i] = d_[i][l];
+    const LaneTelemetry<T>& tel = out_.telemetry;
+    row.error[3] = m_.euler[0][l] - tel.desired_euler[0][l];
+    row.error[4] = m_.euler[1][l] - tel.desired_euler[1][l];
+    row.error[5] = WrapAngle(m_.euler[2][l] - tel.desired_euler[2][l]);
+    for (int i = 0; i < 4; ++i) row.u[i] = out_.u[i][l];
     metrics_[static_cast<std::size_t>(l)].Add(row);
     results_[l].steps = k;
     results_[l].end_time = t;
@@ -288,6 +288,7 @@ class LaneLoop {
   LaneMatrix4<T> inverse_;
   std::array<T, 4> spin_;
   DisturbanceEvaluatorT<T> disturbance_;
+  T max_tilt_, max_position_;  // each lane's divergence limits
 
   std::vector<MetricsAccumulator> metrics_;
   RunResult results_[N];

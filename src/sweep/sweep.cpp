@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "quadsmc/simulation/lanes.hpp"
 #include "quadsmc/sweep/random.hpp"
 
 namespace quadsmc::sweep {
@@ -193,11 +194,12 @@ class JournalWriter {
 };
 
 void WriteOutputs(const SweepPlan& plan, const Shard& shard, const fs::path& out,
-                  const std::vector<SampleResult>& results, const SweepSummary& summary) {
+                  const std::vector<SampleResult>& results, const SweepSummary& summary,
+                  int lanes) {
   using scenario::WriteFileAtomically;
   WriteFileAtomically(out, "samples.csv", SamplesCsv(plan.layout, results));
   WriteFileAtomically(out, "summary.json", SummaryJson(summary, plan.spec));
-  WriteFileAtomically(out, kManifestName, SweepManifestJson(plan, shard, results.size()));
+  WriteFileAtomically(out, kManifestName, SweepManifestJson(plan, shard, results.size(), lanes));
 }
 
 }  // namespace
@@ -286,46 +288,123 @@ SweepPlan PlanSweepFile(const fs::path& path, const std::vector<std::string>& ov
   return PlanSweep(ReadScenarioText(path), path.string(), overrides);
 }
 
-SampleResult RunSample(const SweepPlan& plan, std::uint64_t index) {
-  SampleResult r;
+namespace {
+
+/// One sample drawn and validated, ready to fly: its result row without runs, its scenario and
+/// its effective table (whose controller tables decide which samples share a batch of lanes).
+struct PreparedSample {
+  SampleResult result;
+  scenario::Scenario scenario;
+  toml::table table;
+};
+
+PreparedSample PrepareSample(const SweepPlan& plan, std::uint64_t index) {
+  PreparedSample p;
+  SampleResult& r = p.result;
   r.index = index;
   r.seed = SampleSeed(plan.spec.seed, index);
   const std::vector<Assignment> draws = DrawSample(plan.spec, index);
-  toml::table t = plan.effective;
+  p.table = plan.effective;
   std::string values;
   for (const Assignment& a : draws) {
-    scenario::ApplyOverride(t, a.key, a.toml_text);
+    scenario::ApplyOverride(p.table, a.key, a.toml_text);
     r.drawn.push_back(a.cell);
     values += (values.empty() ? "" : ", ") + a.key + " = " + a.toml_text;
   }
-  scenario::Scenario s;
   try {
-    s = scenario::ScenarioFromTable(t, plan.source);
+    p.scenario = scenario::ScenarioFromTable(p.table, plan.source);
   } catch (const ScenarioError& e) {
     throw ScenarioError(plan.source + ": error: sample " + std::to_string(index) + " (" + values +
                             ") is not a valid scenario: " + e.what() +
                             " (bound the distribution: truncated_normal, uniform)",
                         plan.source, 0, 0, e.key_path(), e.value(), e.allowed());
   }
+  const scenario::Scenario& s = p.scenario;
   bool same_controllers = s.controllers.size() == plan.layout.controllers.size();
   for (std::size_t i = 0; same_controllers && i < s.controllers.size(); ++i)
     same_controllers = ControllerName(s.controllers[i]) == plan.layout.controllers[i];
   if (!same_controllers)
     throw PlainError(plan.source, "sweep", "(controllers)", "",
                      "a sweep may not rename, add or remove controllers");
-  SimulationConfig sim = s.simulation;
-  sim.keep_log = false;  // metrics online, no log: fast and small
-  for (const AnyControllerConfig& c : s.controllers) {
-    const RunResult run = Simulate(sim, c);
-    RunOutcome o;
-    o.status = run.status;
-    o.reason = run.reason;
-    o.end_time = run.end_time;
-    o.metrics.assign(plan.layout.metrics.names.size(), std::numeric_limits<double>::quiet_NaN());
-    if (run.completed()) plan.layout.metrics.Extract(run.metrics, o.metrics.data());
-    r.runs.push_back(std::move(o));
+  p.scenario.simulation.keep_log = false;  // metrics online, no log: fast and small
+  return p;
+}
+
+RunOutcome OutcomeOf(const SweepPlan& plan, const RunResult& run) {
+  RunOutcome o;
+  o.status = run.status;
+  o.reason = run.reason;
+  o.end_time = run.end_time;
+  o.metrics.assign(plan.layout.metrics.names.size(), std::numeric_limits<double>::quiet_NaN());
+  if (run.completed()) plan.layout.metrics.Extract(run.metrics, o.metrics.data());
+  return o;
+}
+
+/// The controller table of a sample's effective scenario (equal tables: equal controllers).
+const toml::table* ControllerTable(const PreparedSample& p, std::size_t c) {
+  const toml::array* a = p.table["controllers"].as_array();
+  return a != nullptr && c < a->size() ? a->get(c)->as_table() : nullptr;
+}
+
+}  // namespace
+
+SampleResult RunSample(const SweepPlan& plan, std::uint64_t index) {
+  PreparedSample p = PrepareSample(plan, index);
+  for (const AnyControllerConfig& c : p.scenario.controllers)
+    p.result.runs.push_back(OutcomeOf(plan, Simulate(p.scenario.simulation, c)));
+  return std::move(p.result);
+}
+
+std::vector<SampleResult> RunSamples(const SweepPlan& plan, std::span<const std::uint64_t> indices,
+                                     int lanes) {
+  std::vector<PreparedSample> prepared;
+  for (std::uint64_t index : indices) prepared.push_back(PrepareSample(plan, index));
+  const std::size_t n = prepared.size();
+  const std::size_t controllers = plan.layout.controllers.size();
+  std::vector<std::vector<RunOutcome>> runs(n, std::vector<RunOutcome>(controllers));
+  for (std::size_t c = 0; c < controllers; ++c) {
+    // Batches of samples that may share lanes (greedy, in sample order); the rest fly alone.
+    std::vector<std::vector<std::size_t>> batches;
+    for (std::size_t i = 0; i < n; ++i) {
+      const SimulationConfig& sim = prepared[i].scenario.simulation;
+      const AnyControllerConfig& controller = prepared[i].scenario.controllers[c];
+      std::vector<std::size_t>* batch = nullptr;
+      if (lanes > 1 && LaneIneligibility(sim, controller).empty()) {
+        for (auto& b : batches) {
+          const PreparedSample& first = prepared[b.front()];
+          const toml::table *a = ControllerTable(first, c), *t = ControllerTable(prepared[i], c);
+          if (static_cast<int>(b.size()) < lanes && a != nullptr && t != nullptr && *a == *t &&
+              LaneMismatch(first.scenario.simulation, sim).empty()) {
+            batch = &b;
+            break;
+          }
+        }
+      }
+      if (batch == nullptr) batches.emplace_back();
+      (batch != nullptr ? *batch : batches.back()).push_back(i);
+    }
+    for (const std::vector<std::size_t>& b : batches) {
+      const AnyControllerConfig& controller = prepared[b.front()].scenario.controllers[c];
+      if (b.size() == 1 || lanes <= 1 ||
+          !LaneIneligibility(prepared[b.front()].scenario.simulation, controller).empty()) {
+        for (std::size_t i : b)
+          runs[i][c] = OutcomeOf(
+              plan, Simulate(prepared[i].scenario.simulation, prepared[i].scenario.controllers[c]));
+        continue;
+      }
+      std::vector<SimulationConfig> sims;
+      for (std::size_t i : b) sims.push_back(prepared[i].scenario.simulation);
+      const std::vector<RunResult> results =
+          FlyInLanes(sims, std::get<ControllerConfig>(controller), lanes);
+      for (std::size_t k = 0; k < b.size(); ++k) runs[b[k]][c] = OutcomeOf(plan, results[k]);
+    }
   }
-  return r;
+  std::vector<SampleResult> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    prepared[i].result.runs = std::move(runs[i]);
+    out.push_back(std::move(prepared[i].result));
+  }
+  return out;
 }
 
 std::string JournalIdentity(const SweepPlan& plan, const Shard& shard) {
@@ -333,7 +412,8 @@ std::string JournalIdentity(const SweepPlan& plan, const Shard& shard) {
          std::to_string(plan.spec.samples) + "; shard " + shard.Text();
 }
 
-std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::uint64_t in_shard) {
+std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::uint64_t in_shard,
+                              int lanes) {
   std::string overrides = "[";
   for (std::size_t i = 0; i < plan.overrides.size(); ++i)
     overrides += (i ? ", " : "") + JsonString(plan.overrides[i]);
@@ -345,6 +425,10 @@ std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::ui
          ",\n  \"shard\": {\"index\": " + std::to_string(shard.index) +
          ", \"count\": " + std::to_string(shard.count) +
          "},\n  \"samples_in_shard\": " + std::to_string(in_shard) +
+         ",\n  \"math_layer\": " + JsonString(math::kMathLayer) + ",\n  \"lanes\": " +
+         (lanes > 0 ? "{\"count\": " + std::to_string(lanes) + ", \"kernel\": " +
+                          JsonString(std::string(LaneKernelName(FastestLaneKernel()))) + "}"
+                    : std::string("null")) +
          ",\n  \"source\": " + JsonString(plan.source) + ",\n  \"overrides\": " + overrides +
          ",\n  \"scenario_text\": " + JsonString(plan.source_text) + "\n}\n";
 }
@@ -355,6 +439,8 @@ fs::path DefaultSweepDirectory(const SweepPlan& plan, const Shard& shard) {
     dir /= "shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count);
   return dir;
 }
+
+int EffectiveLanes(int lanes) { return lanes == 0 ? AutoLanes() : lanes; }
 
 SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -413,17 +499,23 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options) {
   std::vector<SampleResult> fresh;
   fresh.reserve(pending.size());
   const auto start = std::chrono::steady_clock::now();
+  // Each worker takes the next `chunk` pending samples: one batch of lanes per controller.
+  const int lanes = EffectiveLanes(options.lanes);
+  const std::size_t chunk = static_cast<std::size_t>(std::max(1, lanes));
   auto worker = [&] {
     while (!stop.load()) {
-      const std::size_t i = next.fetch_add(1);
+      const std::size_t i = next.fetch_add(chunk);
       if (i >= limit) break;
       try {
-        SampleResult r = RunSample(plan, pending[i]);
-        const std::string line = JournalLine(plan.layout, r);
+        const std::size_t end = std::min<std::size_t>(i + chunk, limit);
+        std::vector<SampleResult> rs =
+            RunSamples(plan, std::span<const std::uint64_t>(pending.data() + i, end - i), lanes);
+        std::string lines;
+        for (const SampleResult& r : rs) lines += JournalLine(plan.layout, r);
         std::lock_guard<std::mutex> lock(mu);
-        writer.Append(line);
-        fresh.push_back(std::move(r));
-        ++finished_new;
+        writer.Append(lines);
+        for (SampleResult& r : rs) fresh.push_back(std::move(r));
+        finished_new += rs.size();
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
@@ -478,7 +570,7 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options) {
             [](const SampleResult& a, const SampleResult& b) { return a.index < b.index; });
   if (outcome.finished) {
     outcome.summary = Summarize(plan.layout, plan.spec, outcome.results, plan.base.name, plan.hash);
-    WriteOutputs(plan, shard, options.out, outcome.results, outcome.summary);
+    WriteOutputs(plan, shard, options.out, outcome.results, outcome.summary, lanes);
   }
   outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return outcome;
@@ -643,11 +735,10 @@ SweepOutcome MergeSweeps(const std::vector<fs::path>& dirs, const fs::path& out)
         if (!given[i]) absent += (absent.empty() ? "" : ", ") + Shard{i, count}.Text();
       absent = "; no folder holds shard " + absent;
     }
-    throw SweepUsageError("merge: " + std::to_string(missing) + " of " +
-                          std::to_string(plan->spec.samples) +
-                          " samples are in none of the folders (the first: sample " +
-                          std::to_string(first_missing) + ")" + absent +
-                          "; merge every shard of the sweep");
+    throw SweepUsageError(
+        "merge: " + std::to_string(missing) + " of " + std::to_string(plan->spec.samples) +
+        " samples are in none of the folders (the first: sample " + std::to_string(first_missing) +
+        ")" + absent + "; merge every shard of the sweep");
   }
   std::sort(all.begin(), all.end(),
             [](const SampleResult& a, const SampleResult& b) { return a.index < b.index; });
@@ -657,7 +748,7 @@ SweepOutcome MergeSweeps(const std::vector<fs::path>& dirs, const fs::path& out)
     throw SweepIoError("cannot create the output folder " + out.string());
   SweepOutcome outcome;
   outcome.summary = Summarize(plan->layout, plan->spec, all, plan->base.name, plan->hash);
-  WriteOutputs(*plan, Shard{}, out, all, outcome.summary);
+  WriteOutputs(*plan, Shard{}, out, all, outcome.summary, 0);
   outcome.results = std::move(all);
   outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return outcome;

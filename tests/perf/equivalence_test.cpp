@@ -33,7 +33,7 @@ namespace {
 using namespace perf_testing;
 
 constexpr const char* kOtherLibm =
-    "this C library's sin/cos/exp/atan differ from the generating machine's: golden values do "
+    "this math layer's sin/cos/exp/atan (another SLEEF) differ from the generating build's: golden values do "
     "not apply (the path-agreement tests here and the property tests of tests/core still run)";
 
 bool GoldensApply() { return LibmFingerprint() == kGoldenLibmFingerprint; }

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -71,6 +72,14 @@ SweepPlan PlanSweepFile(const std::filesystem::path& path,
 /// and runs every controller without a log (metrics computed online).
 SampleResult RunSample(const SweepPlan& plan, std::uint64_t index);
 
+/// The given samples, each controller's flights that share their structure flown `lanes` at a
+/// time in SIMD lanes (FlyInLanes; the others alone): the same results as RunSample on each.
+std::vector<SampleResult> RunSamples(const SweepPlan& plan, std::span<const std::uint64_t> indices,
+                                     int lanes);
+
+/// SweepOptions::lanes resolved: 0 becomes AutoLanes().
+int EffectiveLanes(int lanes);
+
 /// The i-th of N disjoint slices: the samples k with k % N == i.
 struct Shard {
   std::uint64_t index = 0, count = 1;
@@ -97,6 +106,9 @@ struct JournalDrop {
 
 struct SweepOptions {
   unsigned threads = 0;  ///< 0: std::thread::hardware_concurrency()
+  /// Flights a batch of SIMD lanes holds (docs/sweeps.md, "Lanes"): 0 the widest this CPU runs
+  /// (AutoLanes), 1 every flight alone, 2, 4 or 8. The outputs are the same bytes for every value.
+  int lanes = 0;
   Shard shard;
   std::filesystem::path out;  ///< output folder (created)
   /// Called from the coordinating thread about twice a second and at the end.
@@ -151,8 +163,10 @@ SweepOutcome MergeSweeps(const std::vector<std::filesystem::path>& dirs,
 /// journal of another sweep is never resumed.
 std::string JournalIdentity(const SweepPlan& plan, const Shard& shard);
 
-/// sweep.json text: format, scenario name, hash, sample count, shard, and the scenario file text.
-std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::uint64_t in_shard);
+/// sweep.json text: format, scenario name, hash, sample count, shard, the math layer, the lanes
+/// it was flown in (`lanes` > 0; 0, a merge: null), and the scenario file text.
+std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::uint64_t in_shard,
+                              int lanes);
 
 /// The default output folder: out/<scenario name>-sweep (a shard: .../shard-<i>-of-<N>).
 std::filesystem::path DefaultSweepDirectory(const SweepPlan& plan, const Shard& shard);
