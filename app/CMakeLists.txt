@@ -48,14 +48,16 @@ endif()
 # Monte Carlo sweeps: `quadsmc sweep`, `merge` and `slurm` when src/sweep is built.
 set(QUADSMC_HAVE_SWEEP 0)
 if(TARGET quadsmc_sweep)
-  list(APPEND quadsmc_cli_sources sweep_command.cpp merge_command.cpp slurm_command.cpp)
+  list(APPEND quadsmc_cli_sources sweep_command.cpp merge_command.cpp slurm_command.cpp
+       slurm_job.cpp)
   set(QUADSMC_HAVE_SWEEP 1)
 endif()
 
-# Gain tuning: `quadsmc tune` when src/tune is built.
+# Gain tuning: `quadsmc tune` (and its Slurm job, on the sweep's job writer) when src/tune is
+# built.
 set(QUADSMC_HAVE_TUNE 0)
 if(TARGET quadsmc_tune)
-  list(APPEND quadsmc_cli_sources tune_command.cpp)
+  list(APPEND quadsmc_cli_sources tune_command.cpp tune_slurm.cpp)
   set(QUADSMC_HAVE_TUNE 1)
 endif()
 

@@ -1,14 +1,7 @@
 // `quadsmc slurm`: a sweep's shards as a Slurm job array plus its merge job (docs/sweeps.md).
 #include "slurm_command.hpp"
 
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <chrono>
-#include <cmath>
-#include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -18,115 +11,25 @@
 #include "quadsmc/common/validation.hpp"
 #include "quadsmc/sweep/slurm.hpp"
 #include "quadsmc/sweep/sweep.hpp"
+#include "slurm_job.hpp"
 
 namespace quadsmc::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-/// Samples flown to measure the cost per flight: two, so one unusual flight (a divergence ends
-/// early) weighs half.
-constexpr std::uint64_t kProbeSamples = 2;
-
-/// The executable `name` on $PATH, or nullopt.
-std::optional<fs::path> OnPath(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return std::nullopt;
-  std::string_view rest(path);
-  while (true) {
-    const std::size_t colon = rest.find(':');
-    const std::string_view entry = rest.substr(0, colon);
-    if (!entry.empty()) {
-      const fs::path candidate = fs::path(entry) / name;
-      if (::access(candidate.c_str(), X_OK) == 0 && !fs::is_directory(candidate))
-        return candidate;
-    }
-    if (colon == std::string_view::npos) return std::nullopt;
-    rest.remove_prefix(colon + 1);
-  }
-}
-
-struct Captured {
-  int code = 0;  ///< exit status; 128 + signal; 127 when it could not be started
-  std::string out;
-};
-
-/// Runs `argv` (no shell: every path is one argument), its stdout captured, its stderr the
-/// tool's own (sbatch's messages reach the user unchanged).
-Captured RunCapturing(const std::vector<std::string>& argv) {
-  Captured c;
-  int fds[2];
-  if (::pipe(fds) != 0) return {127, ""};
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    return {127, ""};
-  }
-  if (pid == 0) {
-    ::dup2(fds[1], STDOUT_FILENO);
-    ::close(fds[0]);
-    ::close(fds[1]);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execv(args[0], args.data());
-    ::_exit(127);
-  }
-  ::close(fds[1]);
-  char buf[4096];
-  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) != 0;) {
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    c.out.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  c.code = WIFSIGNALED(status) ? 128 + WTERMSIG(status) : WEXITSTATUS(status);
-  return c;
-}
-
-/// Peak resident memory of this process so far (getrusage reports KiB on Linux).
-std::uint64_t PeakMemoryBytes() {
-  rusage u{};
-  ::getrusage(RUSAGE_SELF, &u);
-  return static_cast<std::uint64_t>(u.ru_maxrss) * 1024;
-}
-
 /// The cost per flight: given, or measured by flying the first samples of the sweep here.
-sweep::FlightCost MeasureFlightCost(const sweep::SweepPlan& plan, const SlurmCommandOptions& o,
-                                    std::ostream& err) {
-  sweep::FlightCost cost;
-  if (o.flight_seconds_given) {
-    cost.seconds = o.flight_seconds;
-    cost.basis = "given (--flight-seconds)";
-  } else {
-    const std::uint64_t n = std::min<std::uint64_t>(kProbeSamples, plan.spec.samples);
-    if (!o.quiet && !o.json)
-      err << "quadsmc: slurm: flying " << n << (n == 1 ? " sample" : " samples")
-          << " here to measure the cost per flight (--flight-seconds skips it)\n";
-    const auto t0 = std::chrono::steady_clock::now();
-    for (std::uint64_t k = 0; k < n; ++k) sweep::RunSample(plan, k);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const std::uint64_t flights = n * plan.layout.controllers.size();
-    cost.seconds = std::max(s / static_cast<double>(flights), 1e-6);
-    cost.basis = "measured here, " + std::to_string(flights) + " flights (samples 0" +
-                 (n > 1 ? " to " + std::to_string(n - 1) : std::string()) +
-                 ") on one thread; a diverged flight ends early and a cluster node may be "
-                 "slower: --flight-seconds sets it";
-  }
-  cost.peak_memory_bytes = PeakMemoryBytes();
-  return cost;
-}
-
-std::string Join(const std::vector<std::string>& lines, const std::string& indent) {
-  std::string out;
-  for (const std::string& l : lines) out += indent + l + "\n";
-  return out;
+sweep::FlightCost SweepFlightCost(const sweep::SweepPlan& plan, const SlurmCommandOptions& o,
+                                  std::ostream& err) {
+  const std::uint64_t n = std::min<std::uint64_t>(kSlurmProbeFlights, plan.spec.samples);
+  return MeasureFlightCost(
+      o.flight_seconds_given ? std::optional<double>(o.flight_seconds) : std::nullopt,
+      n * plan.layout.controllers.size(),
+      "samples 0" + (n > 1 ? " to " + std::to_string(n - 1) : std::string()),
+      [&] {
+        for (std::uint64_t k = 0; k < n; ++k) sweep::RunSample(plan, k);
+      },
+      o.quiet || o.json, "slurm", err);
 }
 
 }  // namespace
@@ -177,31 +80,19 @@ int SlurmCommand(const SlurmCommandOptions& o, std::ostream& out, std::ostream& 
     const sweep::SlurmSettings settings{o.shards, o.max_running_given ? o.max_running : o.shards,
                                         o.cpus_per_task, !o.no_plot};
     sweep::CheckSlurmSettings(settings, plan);
-    if (o.flight_seconds_given && !(std::isfinite(o.flight_seconds) && o.flight_seconds > 0))
-      return fail("slurm: --flight-seconds " + ShortestDouble(o.flight_seconds) +
-                      ": must be finite and > 0 (wall seconds of one flight)",
-                  2);
-    sweep::SlurmPaths paths;
-    paths.dir = fs::absolute(o.dir).lexically_normal();
-    if (!paths.dir.has_filename()) paths.dir = paths.dir.parent_path();  // "DIR/"
-    if (const std::string p = sweep::SlurmPathProblem(paths.dir); !p.empty())
-      return fail("slurm: DIR: " + p, 2);
-    if (auto problem = OutputFolderProblem(paths.dir)) return fail("slurm: " + *problem, 2);
-    if (const std::string p = sweep::SlurmJobFolderProblem(paths.dir, plan, settings); !p.empty())
-      return fail("slurm: " + p, 2);
-    const std::optional<fs::path> sbatch = OnPath("sbatch");
-    if (!o.dry_run && !sbatch)
-      return fail(
-          "slurm: sbatch is not on PATH (no Slurm client here): nothing written; --dry-run "
-          "writes the scripts and prints the commands to submit them where Slurm is",
-          2);
-    std::error_code ec;
-    paths.quadsmc = fs::read_symlink("/proc/self/exe", ec);
-    if (ec) return fail("slurm: cannot find this quadsmc binary (/proc/self/exe): " +
-                            ec.message(), 1);
+    if (o.flight_seconds_given)
+      if (const std::string p = FlightSecondsProblem(o.flight_seconds); !p.empty())
+        return fail("slurm: " + p, 2);
+    const SlurmJobSetup setup =
+        CheckSlurmJob(o.dir, sweep::SweepSlurmJob(plan, settings), o.dry_run, "slurm");
+    if (!setup.problem.empty()) return fail(setup.problem, setup.code);
+    const sweep::SlurmPaths& paths = setup.paths;
+    const std::optional<fs::path>& sbatch = setup.sbatch;
 
-    const sweep::FlightCost cost = MeasureFlightCost(plan, o, err);
+    const sweep::FlightCost cost = SweepFlightCost(plan, o, err);
     const sweep::SlurmEstimate estimate = sweep::EstimateSlurmJobs(plan, settings, cost);
+
+    std::error_code ec;
 
     fs::create_directories(paths.Logs(), ec);
     if (ec) return fail("slurm: cannot create " + paths.Logs().string() + ": " + ec.message(), 1);
@@ -224,13 +115,13 @@ int SlurmCommand(const SlurmCommandOptions& o, std::ostream& out, std::ostream& 
           << "/{sweep-array.sh, merge.sh, submit.sh, scenario.toml, slurm.json}: sweep '"
           << plan.base.name << "' (" << plan.hash << "), " << plan.spec.samples << " samples in "
           << settings.shards << " shards, at most " << settings.max_running << " at once\n"
-          << Join(estimate.lines, "  ");
+          << JoinLines(estimate.lines, "  ");
     std::string array_id, merge_id;
     if (o.dry_run) {
       if (!o.quiet && !o.json)
         out << "Dry run: nothing submitted. To submit (or: bash " << paths.SubmitScript().string()
             << "):\n"
-            << Join(commands, "  ") << "The merged results will be in " << merged << "\n";
+            << JoinLines(commands, "  ") << "The merged results will be in " << merged << "\n";
     } else {
       const Captured a = RunCapturing({sbatch->string(), "--parsable", paths.ArrayScript().string()});
       array_id = sweep::ParsableJobId(a.out);

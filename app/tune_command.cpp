@@ -79,21 +79,40 @@ CLI::App* AddTuneCommand(CLI::App& app, TuneCommandOptions& o) {
       "Tune the gains a scenario's [tune] table frees (pagmo CMA-ES / PSO, NLopt COBYLA / "
       "BOBYQA / Nelder-Mead), every tuned controller with the same budget; resumable.");
   cmd->add_option("FILE", o.file, "scenario file with a [tune] table (docs/tuning.md)")->required();
-  cmd->add_option("-t,--threads", o.threads, "worker threads (default: tune.threads, 0 = every core)")
+  cmd->add_option("-t,--threads", o.threads,
+                  "worker threads (default: tune.threads, 0 = every core); with --slurm, the "
+                  "cores the estimate assumes and the node must have (default: tune.threads, "
+                  "else 4; the job uses every core of its node)")
       ->check(CLI::Range(1u, 4096u));
   cmd->add_option("-o,--out", o.out_dir, "output folder (default out/<scenario name>-tune)");
   cmd->add_option("-s,--set", o.overrides,
                   "override a scenario or tune key: key.path=value (repeatable)");
   AddPlotOptions(*cmd, o.no_plot, o.python);
+  CLI::Option* slurm = cmd->add_option(
+      "--slurm", o.slurm_dir,
+      "DIR: run the tuning as one Slurm job on one whole node instead: write its script into "
+      "DIR (new, empty, or this job's folder) and submit it with sbatch; the results go to "
+      "DIR/tune");
+  cmd->add_flag("--dry-run", o.dry_run,
+                "with --slurm: write the job and print the sbatch command; submit nothing")
+      ->needs(slurm);
+  cmd->add_option("--flight-seconds", o.flight_seconds,
+                  "with --slurm: wall seconds of one flight on a cluster node, > 0 (default: "
+                  "measured here by flying 2 flights per controller)")
+      ->needs(slurm);
   cmd->footer(
-      "Exit codes: 0 the tuning finished (divergent candidates are costed, not errors); 2 usage, "
-      "scenario or tune error, or an output folder holding something else (nothing run); 1 "
-      "anything else (an I/O error). Run the same command again after an interrupt: it resumes "
-      "from each controller's history.csv and ends with the same result.");
+      "Exit codes: 0 the tuning finished (divergent candidates are costed, not errors), or "
+      "with --slurm the job was written and submitted (--dry-run: written); 2 usage, scenario "
+      "or tune error, an output folder holding something else, a --slurm DIR that is not this "
+      "job's folder, or no sbatch on PATH without --dry-run (nothing run or written); 1 "
+      "anything else (an I/O error, sbatch refused the job). Run the same command again after "
+      "an interrupt: it resumes from each controller's history.csv and ends with the same "
+      "result.");
   return cmd;
 }
 
 int TuneCommand(const TuneCommandOptions& o, std::ostream& out, std::ostream& err) {
+  if (!o.slurm_dir.empty()) return TuneSlurmCommand(o, out, err);
   auto fail = [&](const std::string& message, int code) {
     PrintError(err, o.json, out, message, code);
     return code;

@@ -27,10 +27,6 @@ constexpr double kTimeMarginSeconds = 600.0;
 constexpr double kMemoryFactor = 2.0;
 constexpr std::uint64_t kMemoryStepMib = 64;
 constexpr std::uint64_t kMemoryFloorMib = 256;
-/// Bytes a sample takes in memory, per column of samples.csv: a number is at most 24 characters
-/// in shortest round-trip form; the row is held as text (journal, samples.csv) and parsed
-/// (SampleResult), about four copies at the peak.
-constexpr std::uint64_t kBytesPerCell = 4 * 24;
 /// The merge's statistics: the bootstrap's resamples x samples x controllers, about 0.5 s for the
 /// 1,000-sample, 1,000-resample, 3-controller study (docs/sweeps.md "Statistics").
 constexpr double kMergeSecondsPerResampledSample = 0.5 / (1000.0 * 1000.0 * 3.0);
@@ -41,44 +37,65 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
-/// Three significant digits, for a cost that may be milliseconds or minutes.
-std::string Seconds(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3g s", v);
-  return buf;
-}
-
-std::uint64_t LimitMinutes(double seconds) {
-  return static_cast<std::uint64_t>(std::ceil((kTimeFactor * seconds + kTimeMarginSeconds) / 60.0));
-}
-
-std::uint64_t MemoryMib(double bytes) {
-  const double mib = kMemoryFactor * bytes / (1024.0 * 1024.0);
-  const auto steps = static_cast<std::uint64_t>(std::ceil(mib / kMemoryStepMib));
-  return std::max(kMemoryFloorMib, steps * kMemoryStepMib);
-}
-
 std::uint64_t Columns(const SweepPlan& plan) {
   const std::string header = plan.layout.Header();
   return static_cast<std::uint64_t>(std::count(header.begin(), header.end(), ',')) + 1;
 }
 
-/// A job name Slurm shows in squeue: the scenario name, letters, digits, '.', '_' and '-' only.
-std::string JobName(const SweepPlan& plan) {
+std::string_view HashKey(SlurmJobKind kind) {
+  return kind == SlurmJobKind::kSweep ? "sweep_hash" : "tune_hash";
+}
+/// The job in a sentence: "sweep", "tuning".
+std::string_view Noun(SlurmJobKind kind) {
+  return kind == SlurmJobKind::kSweep ? "sweep" : "tuning";
+}
+
+}  // namespace
+
+std::string SlurmSeconds(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g s", v);
+  return buf;
+}
+
+std::uint64_t SlurmLimitMinutes(double seconds) {
+  return static_cast<std::uint64_t>(std::ceil((kTimeFactor * seconds + kTimeMarginSeconds) / 60.0));
+}
+
+std::uint64_t SlurmMemoryMib(double bytes) {
+  const double mib = kMemoryFactor * bytes / (1024.0 * 1024.0);
+  const auto steps = static_cast<std::uint64_t>(std::ceil(mib / kMemoryStepMib));
+  return std::max(kMemoryFloorMib, steps * kMemoryStepMib);
+}
+
+std::string SlurmTimeLimitLine(std::uint64_t minutes, std::string_view job) {
+  return "Time limit: 2 x the estimate + 10 min, in whole minutes: --time=" + SlurmTime(minutes) +
+         " (a " + std::string(job) + " killed at its limit is not requeued)";
+}
+
+std::string SlurmMemoryLine(std::uint64_t peak_bytes, std::uint64_t rows, std::uint64_t row_bytes,
+                            std::string_view rows_noun, std::string_view file, std::uint64_t mib) {
+  return "Memory: 2 x (" + Fixed(static_cast<double>(peak_bytes) / (1024.0 * 1024.0), 1) +
+         " MiB peak of the measuring process + " + std::to_string(rows) + " " +
+         std::string(rows_noun) + " x " + std::to_string(row_bytes) + " bytes, " +
+         std::to_string(kSlurmBytesPerCell) + " per " + std::string(file) + " column), in " +
+         std::to_string(kMemoryStepMib) + " MiB steps, at least " +
+         std::to_string(kMemoryFloorMib) + " MiB: --mem=" + std::to_string(mib) + "M";
+}
+
+std::string SlurmJobName(std::string_view scenario_name) {
   std::string name = "quadsmc-";
-  for (const char c : plan.base.name)
+  for (const char c : scenario_name)
     name += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ? c
                                                                                             : '-';
   return name;
 }
 
-std::string Comment(const std::vector<std::string>& lines) {
+std::string SlurmComment(const std::vector<std::string>& lines) {
   std::string out;
   for (const std::string& l : lines) out += "# " + l + "\n";
   return out;
 }
-
-}  // namespace
 
 void CheckSlurmSettings(const SlurmSettings& s, const SweepPlan& plan) {
   const auto samples = static_cast<std::int64_t>(plan.spec.samples);
@@ -108,33 +125,29 @@ SlurmEstimate EstimateSlurmJobs(const SweepPlan& plan, const SlurmSettings& s,
   e.samples_per_task = (plan.spec.samples + shards - 1) / shards;
   const std::uint64_t per_thread = (e.samples_per_task + cpus - 1) / cpus;
   e.task_seconds = static_cast<double>(per_thread * controllers) * cost.seconds;
-  e.task_minutes = LimitMinutes(e.task_seconds);
-  const std::uint64_t row_bytes = Columns(plan) * kBytesPerCell;
+  e.task_minutes = SlurmLimitMinutes(e.task_seconds);
+  const std::uint64_t row_bytes = Columns(plan) * kSlurmBytesPerCell;
   const auto peak = static_cast<double>(cost.peak_memory_bytes);
-  e.task_mib = MemoryMib(peak + static_cast<double>(e.samples_per_task * row_bytes));
+  e.task_mib = SlurmMemoryMib(peak + static_cast<double>(e.samples_per_task * row_bytes));
   e.merge_seconds = static_cast<double>(plan.spec.samples) *
                     static_cast<double>(plan.spec.bootstrap + 1) *
                     static_cast<double>(controllers) * kMergeSecondsPerResampledSample;
-  e.merge_minutes = LimitMinutes(e.merge_seconds);
-  e.merge_mib = MemoryMib(peak + static_cast<double>(plan.spec.samples * row_bytes));
+  e.merge_minutes = SlurmLimitMinutes(e.merge_seconds);
+  e.merge_mib = SlurmMemoryMib(peak + static_cast<double>(plan.spec.samples * row_bytes));
 
-  const std::string mib = Fixed(peak / (1024.0 * 1024.0), 1) + " MiB";
   e.lines = {
       "Estimate per task: " + std::to_string(e.samples_per_task) + " samples on " +
           std::to_string(cpus) + (cpus == 1 ? " thread: " : " threads: ") +
           std::to_string(per_thread) + " samples per thread x " + std::to_string(controllers) +
-          " controllers x " + Seconds(cost.seconds) + " per flight = " + Seconds(e.task_seconds),
+          " controllers x " + SlurmSeconds(cost.seconds) + " per flight = " +
+          SlurmSeconds(e.task_seconds),
       "Cost per flight: " + cost.basis,
-      "Time limit: 2 x the estimate + 10 min, in whole minutes: --time=" +
-          SlurmTime(e.task_minutes) + " (a task killed at its limit is not requeued)",
-      "Memory: 2 x (" + mib + " peak of the measuring process + " +
-          std::to_string(e.samples_per_task) + " samples x " + std::to_string(row_bytes) +
-          " bytes, " + std::to_string(kBytesPerCell) + " per samples.csv column), in " +
-          std::to_string(kMemoryStepMib) + " MiB steps, at least " +
-          std::to_string(kMemoryFloorMib) + " MiB: --mem=" + std::to_string(e.task_mib) + "M",
+      SlurmTimeLimitLine(e.task_minutes, "task"),
+      SlurmMemoryLine(cost.peak_memory_bytes, e.samples_per_task, row_bytes, "samples",
+                      "samples.csv", e.task_mib),
       "Merge: " + std::to_string(plan.spec.samples) + " samples x " +
           std::to_string(plan.spec.bootstrap) + " bootstrap resamples, about " +
-          Seconds(e.merge_seconds) + ": --time=" + SlurmTime(e.merge_minutes) +
+          SlurmSeconds(e.merge_seconds) + ": --time=" + SlurmTime(e.merge_minutes) +
           " --mem=" + std::to_string(e.merge_mib) + "M",
   };
   return e;
@@ -187,13 +200,13 @@ std::string SlurmArrayScript(const SweepPlan& plan, const SlurmSettings& s,
       << "# " << plan.spec.samples << " samples in " << n
       << " shards: task i flies the samples k with k % " << n << " == i, at most "
       << s.max_running << " tasks at once.\n"
-      << Comment(e.lines) << "#\n"
+      << SlurmComment(e.lines) << "#\n"
       << "# A requeued, pre-empted or resubmitted task resumes from the journal in its shard\n"
       << "# folder. Resubmit a failed or cancelled task I by its index, then let the merge job\n"
       << "# wait for it (afterok on an array with a cancelled task is never satisfied):\n"
       << "#   sbatch --parsable --array=I " << paths.ArrayScript().string() << "\n"
       << "#   " << SlurmRedependCommand("<merge job>", "<new job>", "<array job>") << "\n"
-      << "#SBATCH --job-name=" << JobName(plan) << "\n"
+      << "#SBATCH --job-name=" << SlurmJobName(plan.base.name) << "\n"
       << "#SBATCH --array="
       << (s.shards == 1 ? std::string("0")
                         : "0-" + std::to_string(s.shards - 1) + "%" + std::to_string(s.max_running))
@@ -223,7 +236,7 @@ std::string SlurmMergeScript(const SweepPlan& plan, const SlurmSettings& s,
       << ", written by `quadsmc slurm` (docs/sweeps.md). Submitted to start once every\n"
       << "# task of the array succeeded (--dependency=afterok); run it again (bash merge.sh, or\n"
       << "# sbatch merge.sh) after resubmitting a failed task. Missing shards are named, exit 2.\n"
-      << "#SBATCH --job-name=" << JobName(plan) << "-merge\n"
+      << "#SBATCH --job-name=" << SlurmJobName(plan.base.name) << "-merge\n"
       << "#SBATCH --ntasks=1\n"
       << "#SBATCH --cpus-per-task=1\n"
       << "#SBATCH --time=" << SlurmTime(e.merge_minutes) << "\n"
@@ -251,26 +264,41 @@ std::string SlurmRedependCommand(std::string_view merge_job, std::string_view ne
          std::string(new_job) + ",afterany:" + std::string(array_job);
 }
 
+std::string SlurmSubmitScript(std::string_view what, std::string_view writer,
+                              const std::vector<std::string>& commands, std::string_view report) {
+  std::string out = "#!/bin/bash\n# Submits " + std::string(what) + ", written by `" +
+                    std::string(writer) + "` (docs/sweeps.md).\nset -euo pipefail\n";
+  for (const std::string& c : commands) out += c + "\n";
+  return out + "echo \"" + std::string(report) + "\"\n";
+}
+
 std::string SlurmSubmitScript(const SweepPlan& plan, const SlurmPaths& paths) {
-  std::string out = "#!/bin/bash\n# Submits the job array of sweep '" + plan.base.name +
-                    "' and its merge, written by `quadsmc slurm` (docs/sweeps.md).\n"
-                    "set -euo pipefail\n";
-  for (const std::string& c : SlurmSubmitCommands(paths)) out += c + "\n";
-  out += "echo \"array job ${array%%;*}, merge job ${merge%%;*}: the merged results will be in " +
-         paths.Merged().string() + "\"\n";
-  return out;
+  return SlurmSubmitScript("the job array of sweep '" + plan.base.name + "' and its merge",
+                           "quadsmc slurm", SlurmSubmitCommands(paths),
+                           "array job ${array%%;*}, merge job ${merge%%;*}: the merged results "
+                           "will be in " +
+                               paths.Merged().string());
+}
+
+SlurmJob SweepSlurmJob(const SweepPlan& plan, const SlurmSettings& s) {
+  return {SlurmJobKind::kSweep, plan.base.name, plan.hash, plan.spec.samples, s.shards};
+}
+
+std::string SlurmJobManifestJson(const SlurmJob& job) {
+  std::string out = std::string("{\n  \"format\": \"") + kJobManifestFormat +
+                    "\",\n  \"scenario\": " + JsonString(job.scenario) + ",\n  \"" +
+                    std::string(HashKey(job.kind)) + "\": " + JsonString(job.hash);
+  if (job.kind == SlurmJobKind::kSweep)
+    out += ",\n  \"samples\": " + std::to_string(job.samples) +
+           ",\n  \"shards\": " + std::to_string(job.shards);
+  return out + "\n}\n";
 }
 
 std::string SlurmJobManifestJson(const SweepPlan& plan, const SlurmSettings& s) {
-  return std::string("{\n  \"format\": \"") + kJobManifestFormat +
-         "\",\n  \"scenario\": " + JsonString(plan.base.name) +
-         ",\n  \"sweep_hash\": " + JsonString(plan.hash) +
-         ",\n  \"samples\": " + std::to_string(plan.spec.samples) +
-         ",\n  \"shards\": " + std::to_string(s.shards) + "\n}\n";
+  return SlurmJobManifestJson(SweepSlurmJob(plan, s));
 }
 
-std::string SlurmJobFolderProblem(const fs::path& dir, const SweepPlan& plan,
-                                  const SlurmSettings& s) {
+std::string SlurmJobFolderProblem(const fs::path& dir, const SlurmJob& job) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return "";
   if (!fs::is_directory(dir, ec)) return dir.string() + " exists and is not a folder";
@@ -279,27 +307,44 @@ std::string SlurmJobFolderProblem(const fs::path& dir, const SweepPlan& plan,
   const std::string choose = "; choose a new folder for this job";
   std::ifstream in(manifest, std::ios::binary);
   if (!in)
-    return dir.string() + " exists and is not the job folder of a `quadsmc slurm` (it holds no " +
-           kJobManifestName + ")" + choose;
+    return dir.string() + " exists and is not the job folder of a `quadsmc slurm` or `quadsmc "
+           "tune --slurm` (it holds no " + kJobManifestName + ")" + choose;
   std::ostringstream text;
   text << in.rdbuf();
   const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+  const auto has_string = [&j](std::string_view key) {
+    return j.contains(key) && j[std::string(key)].is_string();
+  };
+  const SlurmJobKind other =
+      job.kind == SlurmJobKind::kSweep ? SlurmJobKind::kTune : SlurmJobKind::kSweep;
+  const bool of_other = j.is_object() && has_string(HashKey(other));
   if (j.is_discarded() || !j.is_object() || j.value("format", "") != kJobManifestFormat ||
-      !j.contains("sweep_hash") || !j["sweep_hash"].is_string() || !j.contains("shards") ||
-      !j["shards"].is_number_unsigned())
+      !(has_string(HashKey(job.kind)) || of_other) ||
+      (job.kind == SlurmJobKind::kSweep && !of_other &&
+       !(j.contains("shards") && j["shards"].is_number_unsigned())))
     return manifest.string() + " is not a job manifest of this quadsmc (format " +
            kJobManifestFormat + ")" + choose;
-  const std::string hash = j["sweep_hash"].get<std::string>();
+  if (of_other)
+    return dir.string() + " is the job folder of a " + std::string(Noun(other)) + "; this is a " +
+           std::string(Noun(job.kind)) + choose;
+  const std::string hash = j[std::string(HashKey(job.kind))].get<std::string>();
+  if (hash != job.hash)
+    return dir.string() + " is the job folder of " + std::string(Noun(job.kind)) + " " + hash +
+           "; this is " + std::string(Noun(job.kind)) + " " + job.hash + " (another scenario, --set or " +
+           (job.kind == SlurmJobKind::kSweep ? "sweep" : "[tune]") + " table)" + choose;
+  if (job.kind != SlurmJobKind::kSweep) return "";
   const auto shards = j["shards"].get<std::uint64_t>();
-  if (hash != plan.hash)
-    return dir.string() + " is the job folder of sweep " + hash + "; this is sweep " + plan.hash +
-           " (another scenario, --set or sweep table)" + choose;
-  if (shards != static_cast<std::uint64_t>(s.shards))
+  if (shards != static_cast<std::uint64_t>(job.shards))
     return dir.string() + " is the job folder of this sweep in --shards " +
-           std::to_string(shards) + "; --shards " + std::to_string(s.shards) +
+           std::to_string(shards) + "; --shards " + std::to_string(job.shards) +
            " would not resume its shards: give --shards " + std::to_string(shards) +
            ", or choose a new folder";
   return "";
+}
+
+std::string SlurmJobFolderProblem(const fs::path& dir, const SweepPlan& plan,
+                                  const SlurmSettings& s) {
+  return SlurmJobFolderProblem(dir, SweepSlurmJob(plan, s));
 }
 
 std::string ParsableJobId(std::string_view text) {

@@ -7,7 +7,7 @@ find_package(pagmo REQUIRED)
 # the C library, so either target serves.
 find_package(NLopt REQUIRED)
 
-add_library(quadsmc_tune optimizer.cpp spec.cpp tuner.cpp)
+add_library(quadsmc_tune optimizer.cpp slurm.cpp spec.cpp tuner.cpp)
 add_library(quadsmc::tune ALIAS quadsmc_tune)
 target_include_directories(quadsmc_tune PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                $<INSTALL_INTERFACE:include>)

@@ -23,19 +23,9 @@ SweepPlan Plan(const std::vector<std::string>& overrides = kOverrides) {
   return PlanSweepFile(test::DataFile("small.toml"), overrides);
 }
 
-bool HasLine(const std::string& text, const std::string& line) {
-  return ("\n" + text).find("\n" + line + "\n") != std::string::npos;
-}
-
-/// Runs `script` with bash in an environment of `env` assignments; returns its exit status and
-/// its stdout.
-std::pair<int, std::string> RunScript(const fs::path& script, const std::string& env,
-                                      const fs::path& out) {
-  const std::string cmd =
-      "env -i PATH=/usr/bin:/bin " + env + " bash " + script.string() + " > " + out.string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, test::ReadBytes(out)};
-}
+using test::HasLine;
+using test::Lines;
+using test::RunScript;
 
 class SlurmScripts : public ::testing::Test {
  protected:
@@ -49,11 +39,6 @@ class SlurmScripts : public ::testing::Test {
     fs::create_directories(paths_.dir);
     settings_ = {4, 2, 3, true};
     cost_ = {0.5, "given", 100 * 1024 * 1024};
-  }
-  std::string Lines(const std::vector<std::string>& words) {
-    std::string s;
-    for (const std::string& w : words) s += w + "\n";
-    return s;
   }
   test::TempDir tmp_{"slurm-scripts"};
   SweepPlan plan_ = Plan();

@@ -1,10 +1,12 @@
 #pragma once
-// Shared helpers of the sweep tests: the test scenario, temporary folders, file bytes.
+// Shared helpers of the sweep and tune tests: the test scenario, temporary folders, file bytes,
+// scripts and the binary run as a child.
 
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -27,6 +29,29 @@ inline std::string ReadBytes(const std::filesystem::path& p) {
 inline void WriteBytes(const std::filesystem::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
   out << text;
+}
+
+/// Whether `text` holds `line` as one whole line.
+inline bool HasLine(const std::string& text, const std::string& line) {
+  return ("\n" + text).find("\n" + line + "\n") != std::string::npos;
+}
+
+/// The words, one a line (what a stand-in binary that prints its arguments writes).
+inline std::string Lines(const std::vector<std::string>& words) {
+  std::string s;
+  for (const std::string& w : words) s += w + "\n";
+  return s;
+}
+
+/// Runs `script` with bash in an environment of `env` assignments only (and a plain PATH), its
+/// stdout sent to `out`; returns its exit status and that output.
+inline std::pair<int, std::string> RunScript(const std::filesystem::path& script,
+                                             const std::string& env,
+                                             const std::filesystem::path& out) {
+  const std::string cmd =
+      "env -i PATH=/usr/bin:/bin " + env + " bash " + script.string() + " > " + out.string();
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadBytes(out)};
 }
 
 /// The `quadsmc` binary the tests run (nullptr when the CLI is not built).

@@ -55,6 +55,30 @@ struct SlurmEstimate {
 SlurmEstimate EstimateSlurmJobs(const SweepPlan& plan, const SlurmSettings& settings,
                                 const FlightCost& cost);
 
+/// Bytes a row of a results file takes in memory, per column: a number is at most 24 characters
+/// in shortest round-trip form; the row is held as text and parsed, about four copies at the
+/// peak.
+inline constexpr std::uint64_t kSlurmBytesPerCell = 4 * 24;
+/// The --time of a job estimated to take `seconds`: 2 x the estimate + 10 min, whole minutes
+/// (Slurm kills a job at its limit and does not requeue it).
+std::uint64_t SlurmLimitMinutes(double seconds);
+/// The --mem of a job estimated to peak at `bytes`: twice it, in 64 MiB steps, at least 256 MiB.
+std::uint64_t SlurmMemoryMib(double bytes);
+/// The estimate's sentence for a time limit, `job` naming what is killed ("task", "job").
+std::string SlurmTimeLimitLine(std::uint64_t minutes, std::string_view job);
+/// The estimate's sentence for a memory request: the measured peak plus `rows` rows of `file`
+/// (`row_bytes` each, `rows_noun` naming them: "samples").
+std::string SlurmMemoryLine(std::uint64_t peak_bytes, std::uint64_t rows, std::uint64_t row_bytes,
+                            std::string_view rows_noun, std::string_view file,
+                            std::uint64_t mib);
+/// Three significant digits and a unit, for a cost that may be milliseconds or minutes.
+std::string SlurmSeconds(double seconds);
+/// A job name Slurm shows in squeue: "quadsmc-" and the scenario name, letters, digits, '.', '_'
+/// and '-' only.
+std::string SlurmJobName(std::string_view scenario_name);
+/// The lines as shell comments, one "# " line each.
+std::string SlurmComment(const std::vector<std::string>& lines);
+
 /// A Slurm time limit: "HH:MM:00", or "D-HH:MM:00" from one day on.
 std::string SlurmTime(std::uint64_t minutes);
 
@@ -68,9 +92,11 @@ struct SlurmPaths {
   std::filesystem::path Scenario() const { return dir / "scenario.toml"; }
   std::filesystem::path ArrayScript() const { return dir / "sweep-array.sh"; }
   std::filesystem::path MergeScript() const { return dir / "merge.sh"; }
+  std::filesystem::path TuneScript() const { return dir / "tune.sh"; }
   std::filesystem::path SubmitScript() const { return dir / "submit.sh"; }
   std::filesystem::path Logs() const { return dir / "logs"; }
   std::filesystem::path Merged() const { return dir / "merged"; }
+  std::filesystem::path Tuned() const { return dir / "tune"; }  ///< a tuning's --out
   std::filesystem::path ShardDir(std::uint64_t i) const {
     return dir / ("shard-" + std::to_string(i));
   }
@@ -95,12 +121,33 @@ std::string SlurmRedependCommand(std::string_view merge_job, std::string_view ne
                                  std::string_view array_job);
 /// submit.sh: those commands as a script that prints the two job ids.
 std::string SlurmSubmitScript(const SweepPlan& plan, const SlurmPaths& paths);
+/// A submit.sh: a header naming `what` it submits, the commands, then `echo "<report>"` (the
+/// report may name the shell variables the commands set).
+std::string SlurmSubmitScript(std::string_view what, std::string_view writer,
+                              const std::vector<std::string>& commands, std::string_view report);
 
-/// slurm.json: what makes a folder the job folder of one sweep in N shards.
+/// What a job folder holds: a sweep's job array (and merge) or a tuning's one job.
+enum class SlurmJobKind { kSweep, kTune };
+
+/// What makes a folder the job folder of one job: its kind, its scenario's name, the hash of
+/// the sweep or tuning, and a sweep's sample and shard counts.
+struct SlurmJob {
+  SlurmJobKind kind = SlurmJobKind::kSweep;
+  std::string scenario;
+  std::string hash;
+  std::uint64_t samples = 0;  ///< a sweep's samples (0 for a tuning)
+  std::int64_t shards = 0;    ///< a sweep's --shards (0 for a tuning)
+};
+SlurmJob SweepSlurmJob(const SweepPlan& plan, const SlurmSettings& settings);
+
+/// slurm.json: what makes a folder the job folder of one sweep in N shards, or of one tuning.
+std::string SlurmJobManifestJson(const SlurmJob& job);
 std::string SlurmJobManifestJson(const SweepPlan& plan, const SlurmSettings& settings);
 /// Why `dir` may not receive this job ("" when it may): it exists and is not a folder, or is a
-/// non-empty folder that is not the job folder of this sweep in this many shards (a rerun into
-/// the folder of the same job is allowed: its tasks resume from their journals).
+/// non-empty folder that is not the job folder of this job (a sweep: in this many shards). A
+/// rerun into the folder of the same job is allowed: a sweep's tasks resume from their
+/// journals, a tuning from its histories.
+std::string SlurmJobFolderProblem(const std::filesystem::path& dir, const SlurmJob& job);
 std::string SlurmJobFolderProblem(const std::filesystem::path& dir, const SweepPlan& plan,
                                   const SlurmSettings& settings);
 
