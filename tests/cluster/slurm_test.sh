@@ -6,8 +6,10 @@
 # 4-task array plus its merge job, and compares the merged samples.csv and summary.json byte
 # for byte with one `quadsmc sweep` process; then submits it again, cancels one task midway,
 # resubmits it (it resumes from its journal) and compares again; in that submission another
-# task is requeued midway (scontrol requeue) and resumes too. The cluster is stopped and its
-# folder removed whatever happens.
+# task is requeued midway (scontrol requeue) and resumes too. Then a small tuning goes through
+# `quadsmc tune --slurm` as one exclusive job, is requeued midway, resumes from its histories,
+# and its tuned.toml, tune.json and every history.csv are compared byte for byte with one
+# `quadsmc tune` process. The cluster is stopped and its folder removed whatever happens.
 #
 #   bash tests/cluster/slurm_test.sh [QUADSMC]      (default $QUADSMC or build/release/app/quadsmc)
 #
@@ -25,13 +27,17 @@ SHARDS=4
 WAIT_S=240          # the most any submission may take to finish
 CANCELLED_TASK=1    # the task cancelled midway in the second submission
 REQUEUED_TASK=2     # the task requeued midway (scontrol requeue, as a pre-emption does)
+# The tuning: SOSMC's and ASOSMC's roll integral gains on the paper's 60 s flight, 1000
+# evaluations each (fewer flights: CMA-ES asks for some points twice), about 20 s on 2 cores.
+TUNE_SETS=(--set tune.budget=1000)
+TUNE_REQUEUE_ROWS=100   # the tuning is requeued once SOSMC's history holds this many rows
 T0=${SECONDS}
 
 say() { echo "slurm_test: $*"; }
 # The daemons' and jobs' logs, for a failure's message.
 dump_logs() {
   [ -n "${W:-}" ] && [ -d "${W}" ] || return 0
-  for f in "${W}"/log/*.log "${W}"/job*/logs/*.out; do
+  for f in "${W}"/log/*.log "${W}"/job*/logs/*.out "${W}"/tune-job/logs/*.out; do
     [ -f "${f}" ] || continue
     echo "--- ${f} (last 15 lines)"
     tail -n 15 "${f}"
@@ -95,6 +101,11 @@ cleanup() {
     # slurmstepd outlives its job briefly; stopping slurmd under it leaves stray processes.
     for _ in $(seq 50); do
       [ -z "$(find "${W}/spool" -type s 2>/dev/null)" ] && break
+      sleep 0.2
+    done
+    # ... and its process a moment after its socket (no other cluster runs here: see the skip).
+    for _ in $(seq 50); do
+      pgrep -x slurmstepd >/dev/null || break
       sleep 0.2
     done
   fi
@@ -275,4 +286,75 @@ done
 [ "$(field "${ARRAY}_${REQUEUED_TASK}" Restarts)" = 1 ] || fail "task ${ARRAY}_${REQUEUED_TASK} was not restarted once"
 compare "${J}"
 say "2: resubmitted as job ${again}; both tasks resumed from their journals; merged bytes = single process"
+
+# --- 3: a tuning as one job, requeued midway -----------------------------------------------------
+TJ=${W}/tune-job
+{
+  cat "${ROOT}/scenarios/paper.toml"
+  cat <<'EOF'
+
+[tune]
+seed = 5
+
+[[tune.gain]]
+key = "controllers.sosmc.gamma.roll"
+min = 0.01
+max = 10.0
+scale = "log"
+
+[[tune.gain]]
+key = "controllers.asosmc.gamma.roll"
+min = 0.01
+max = 10.0
+scale = "log"
+
+[[tune.objective]]
+metric = "whole.roll.rmse"
+EOF
+} >"${W}/tiny-tune.toml"
+# A dry run writes the job folder and its frozen scenario copy; the reference tunes that copy
+# (tuned.toml's first line names the file it was tuned from) in one process, on other threads.
+"${QUADSMC}" --quiet tune "${W}/tiny-tune.toml" "${TUNE_SETS[@]}" --slurm "${TJ}" --threads 1 \
+  --no-plot --dry-run || fail "quadsmc tune --slurm --dry-run failed"
+grep -q -- '^#SBATCH --exclusive$' "${TJ}/tune.sh" || fail "tune.sh lacks --exclusive"
+"${QUADSMC}" --quiet tune "${TJ}/scenario.toml" "${TUNE_SETS[@]}" --threads 2 --no-plot \
+  --out "${W}/single-tune" || fail "the single-process tuning failed"
+say "3: single-process tuning done ($((SECONDS - T0)) s)"
+# Submitted into the same folder (a rerun into its own job folder is accepted).
+out=$("${QUADSMC}" --json tune "${W}/tiny-tune.toml" "${TUNE_SETS[@]}" --slurm "${TJ}" --threads 1 \
+      --no-plot) || fail "quadsmc tune --slurm failed: ${out}"
+TUNE_JOB=$(echo "${out}" | sed -n 's/.*"job": "\([0-9]*\)".*/\1/p')
+[ -n "${TUNE_JOB}" ] || fail "no job id in the output of quadsmc tune --slurm: ${out}"
+history=${TJ}/tune/sosmc/history.csv
+deadline=$((SECONDS + WAIT_S))
+until [ "$(states "${TUNE_JOB}")" = RUNNING ] && [ -f "${history}" ] &&
+      [ "$(wc -l <"${history}")" -gt "${TUNE_REQUEUE_ROWS}" ]; do
+  ((SECONDS < deadline)) || fail "tune job ${TUNE_JOB} never got ${TUNE_REQUEUE_ROWS} rows into ${history}"
+  [ "$(states "${TUNE_JOB}")" = COMPLETED ] && fail "tune job ${TUNE_JOB} finished before it could be requeued midway"
+  sleep 0.1
+done
+scontrol requeue "${TUNE_JOB}" || fail "scontrol requeue ${TUNE_JOB} failed (state $(states "${TUNE_JOB}"))"
+rows=$(($(wc -l <"${history}") - 1))
+for _ in $(seq 100); do   # lift the requeued job's begin-time hold, as for the array task above
+  if [ "$(states "${TUNE_JOB}")" = PENDING ]; then
+    scontrol update jobid="${TUNE_JOB}" StartTime=now 2>/dev/null || true
+    [ "$(field "${TUNE_JOB}" Reason)" != BeginTime ] && break
+  fi
+  sleep 0.2
+done
+[ ! -f "${TJ}/tune/tune.json" ] || fail "tune job ${TUNE_JOB} finished before its requeue took effect"
+say "3: requeued tune job ${TUNE_JOB} midway, ${rows} rows in SOSMC's history"
+wait_for "${TUNE_JOB}"
+[ "$(field "${TUNE_JOB}" Restarts)" = 1 ] || fail "tune job ${TUNE_JOB} was not restarted once"
+grep -Eq "sosmc \(.*evaluations \([1-9][0-9]* resumed\)" "${TJ}/logs/tune.out" ||
+  fail "tune job ${TUNE_JOB}, requeued midway, did not resume from its history: $(tail -n 5 "${TJ}/logs/tune.out")"
+histories=$(cd "${W}/single-tune" && find . -name history.csv | sort | xargs)
+[ "$(cd "${TJ}/tune" && find . -name history.csv | sort | xargs)" = "${histories}" ] ||
+  fail "the job wrote other histories than the single process (${histories})"
+for f in tuned.toml tune.json ${histories}; do
+  [ -f "${TJ}/tune/${f}" ] || fail "${TJ}/tune/${f} was not written"
+  cmp -s "${W}/single-tune/${f}" "${TJ}/tune/${f}" ||
+    fail "${TJ}/tune/${f} differs from the single-process tuning's ($(cmp "${W}/single-tune/${f}" "${TJ}/tune/${f}" 2>&1))"
+done
+say "3: estimate: $(sed -n 's/.* per flight = \(.*\)$/\1/p' "${TJ}/tune.sh"); tuned.toml, tune.json, ${histories}: bytes = single process ($((SECONDS - T0)) s)"
 say "PASS in $((SECONDS - T0)) s"
