@@ -164,6 +164,18 @@ int TuneCommand(const TuneCommandOptions& o, std::ostream& out, std::ostream& er
     PlotOutputFolder(options.out, !o.no_plot && plan.base.output.plot, o.python, o.quiet, o.json,
                      err);
     return 0;
+  } catch (...) {
+    return TuneErrorExit(o, out, err);
+  }
+}
+
+int TuneErrorExit(const TuneCommandOptions& o, std::ostream& out, std::ostream& err) {
+  auto fail = [&](const std::string& message, int code) {
+    PrintError(err, o.json, out, message, code);
+    return code;
+  };
+  try {
+    throw;
   } catch (const scenario::ScenarioError& e) {
     return fail(e.what(), 2);
   } catch (const tune::TuneUsageError& e) {

@@ -34,6 +34,11 @@ CLI::App* AddTuneCommand(CLI::App& app, TuneCommandOptions& options);
 /// error (nothing written), 1 for an I/O error.
 int TuneCommand(const TuneCommandOptions& options, std::ostream& out, std::ostream& err);
 
+/// In a catch block of the tune command: prints the message of the exception in flight and
+/// returns its exit code, 2 for a scenario, tune or validation error, 1 for an I/O error;
+/// rethrows any other.
+int TuneErrorExit(const TuneCommandOptions& options, std::ostream& out, std::ostream& err);
+
 /// `--slurm DIR`: checks everything, measures the cost per flight (unless --flight-seconds),
 /// writes DIR's job script and submits it with sbatch (or, with --dry-run, prints the command).
 /// Returns 0; 2 for a usage, scenario or tune error, a DIR of another job, or no sbatch without

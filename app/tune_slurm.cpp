@@ -7,7 +7,6 @@
 #include <optional>
 
 #include "output_writers.hpp"
-#include "quadsmc/common/validation.hpp"
 #include "quadsmc/tune/slurm.hpp"
 #include "slurm_job.hpp"
 #include "tune_command.hpp"
@@ -137,14 +136,8 @@ int TuneSlurmCommand(const TuneCommandOptions& o, std::ostream& out, std::ostrea
       out << j.dump(2) << "\n";
     }
     return 0;
-  } catch (const scenario::ScenarioError& e) {
-    return fail(e.what(), 2);
-  } catch (const tune::TuneUsageError& e) {
-    return fail(std::string("tune: ") + e.what(), 2);
-  } catch (const ValidationError& e) {
-    return fail(o.file + ": error: " + e.what(), 2);
-  } catch (const scenario::IoError& e) {
-    return fail(std::string("tune: ") + e.what(), 1);
+  } catch (...) {
+    return TuneErrorExit(o, out, err);
   }
 }
 

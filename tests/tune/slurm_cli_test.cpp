@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "../sweep/test_helpers.hpp"
+#include "tune_test_text.hpp"
 
 namespace quadsmc::tune {
 namespace {
@@ -19,29 +20,11 @@ using sweep::test::ReadBytes;
 using sweep::test::Result;
 using sweep::test::WriteBytes;
 
-/// small.toml's 4 s flights with SOSMC's roll integral gain free, 10 evaluations.
-std::string TinyTune() {
-  return ReadBytes(sweep::test::DataFile("small.toml")) + R"(
-[tune]
-budget = 10
-population = 5
-
-[[tune.gain]]
-key = "controllers.sosmc.gamma.roll"
-min = 0.01
-max = 10.0
-scale = "log"
-
-[[tune.objective]]
-metric = "whole.roll.rmse"
-)";
-}
-
 class TuneSlurmCli : public ::testing::Test {
  protected:
   void SetUp() override {
     if (kCli == nullptr) GTEST_SKIP() << "the quadsmc CLI is not built";
-    WriteBytes(File(), TinyTune());
+    WriteBytes(File(), test::SmallTuneText());
     fs::create_directories(tmp_ / "bin");
     // The stand-in: one line of arguments per call; the n-th call prints the job id 100 + n.
     WriteBytes(tmp_ / "bin" / "sbatch",
@@ -49,7 +32,7 @@ class TuneSlurmCli : public ::testing::Test {
                    Calls().string() + ") + 100 ))\"\n");
     fs::permissions(tmp_ / "bin" / "sbatch", fs::perms::owner_all);
   }
-  fs::path File() const { return tmp_ / "tiny-tune.toml"; }
+  fs::path File() const { return tmp_ / "small-tune.toml"; }
   fs::path Calls() const { return tmp_ / "sbatch-calls.txt"; }
   /// Runs `quadsmc [before...] tune FILE args...`, with the stand-in sbatch on PATH or none.
   Result Tune(const std::vector<std::string>& args, bool sbatch = true,
@@ -74,7 +57,7 @@ TEST_F(TuneSlurmCli, DryRunWritesTheJobAndSubmitsNothing) {
   EXPECT_TRUE(fs::is_directory(job / "logs"));
   EXPECT_FALSE(fs::exists(job / "tune")) << "the job writes it";
   EXPECT_FALSE(fs::exists(Calls()));
-  EXPECT_EQ(ReadBytes(job / "scenario.toml"), TinyTune());
+  EXPECT_EQ(ReadBytes(job / "scenario.toml"), test::SmallTuneText());
   EXPECT_NE(r.out.find("Dry run: nothing submitted"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("  job=$(sbatch --parsable " + (job / "tune.sh").string() + ")\n"),
             std::string::npos)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "../sweep/test_helpers.hpp"
+#include "tune_test_text.hpp"
 
 namespace quadsmc::tune {
 namespace {
@@ -22,43 +23,9 @@ using sweep::test::RunScript;
 using sweep::test::TempDir;
 using sweep::test::WriteBytes;
 
-/// tests/sweep/data/small.toml (4 s flights, a 12-sample [sweep]) with a [tune] table of SOSMC's
-/// roll and pitch integral gains; `extra` adds keys to [tune], `asosmc` a gain of ASOSMC.
-std::string Text(const std::string& extra = "", bool asosmc = false) {
-  std::string t = ReadBytes(sweep::test::DataFile("small.toml")) + R"(
-[tune]
-budget = 10
-population = 5
-seed = 3
-)" + extra + R"(
-[[tune.gain]]
-key = "controllers.sosmc.gamma.roll"
-min = 0.01
-max = 10.0
-scale = "log"
-
-[[tune.gain]]
-key = "controllers.sosmc.gamma.pitch"
-min = 0.01
-max = 10.0
-scale = "log"
-
-[[tune.objective]]
-metric = "whole.roll.rmse"
-)";
-  if (asosmc)
-    t += R"(
-[[tune.gain]]
-key = "controllers.asosmc.gamma.roll"
-min = 0.01
-max = 10.0
-)";
-  return t;
-}
-
-TunePlan Plan(const std::string& extra = "", bool asosmc = false,
-              const std::vector<std::string>& overrides = {}) {
-  return PlanTune(Text(extra, asosmc), "tiny-tune.toml", overrides);
+/// The small tuning, [tune] keys set by `overrides`.
+TunePlan Plan(const std::vector<std::string>& overrides = {}, bool asosmc = false) {
+  return PlanTune(test::SmallTuneText(asosmc), "small-tune.toml", overrides);
 }
 
 const sweep::FlightCost kHalfSecond{0.5, "given", 100u << 20};
@@ -83,7 +50,7 @@ TEST(TuneSlurmEstimate, OneControllerOfCmaesFliesItsCandidatesOneAfterAnother) {
 
 TEST(TuneSlurmEstimate, APsoSwarmOfSamplesIsSpreadOverTheThreads) {
   // 20 evaluations x 4 samples: 82 flights; a swarm of 5 x 4 flights = 20 at once at most.
-  const TunePlan plan = Plan("algorithm = \"pso\"\nsamples = 4\n", false, {"tune.budget=20"});
+  const TunePlan plan = Plan({"tune.algorithm=\"pso\"", "tune.samples=4", "tune.budget=20"});
   EXPECT_EQ(TuneParallelFlights(plan), 20u);
   // 8 threads: 4 swarms x ceil(20 / 8) = 3 rounds + 2 = 14 flights, 7 s.
   TuneSlurmEstimate e = EstimateTuneSlurmJob(plan, {8, true}, kHalfSecond);
@@ -101,7 +68,7 @@ TEST(TuneSlurmEstimate, APsoSwarmOfSamplesIsSpreadOverTheThreads) {
 
 TEST(TuneSlurmEstimate, SeveralControllersTakeAThreadEach) {
   // 2 controllers x (10 evaluations x 4 samples + 2) = 84 flights, 42 per controller; flight 2 s.
-  const TunePlan plan = Plan("samples = 4\n", true);
+  const TunePlan plan = Plan({"tune.samples=4"}, true);
   ASSERT_EQ(plan.spec.controllers.size(), 2u);
   const sweep::FlightCost two{2.0, "given", 0};
   // One thread flies both: 84 x 2 s = 168 s; 2 x 168 s + 600 s = 936 s, 16 minutes.
@@ -135,7 +102,7 @@ class TuneSlurmScripts : public ::testing::Test {
   }
   TempDir tmp_{"tune-slurm-scripts"};
   // An override with a blank and a quote checks the quoting.
-  TunePlan plan_ = Plan("", false, {"tune.seed=4", "description=\"it's a test\""});
+  TunePlan plan_ = Plan({"tune.seed=4", "description=\"it's a test\""});
   sweep::SlurmPaths paths_;
 };
 
@@ -220,7 +187,7 @@ TEST(TuneSlurmJobFolder, ThisTuningsFolderOnlyNeverASweepsOrAnotherTunings) {
   fs::create_directories(tmp / "job");
   WriteBytes(tmp / "job" / "slurm.json", sweep::SlurmJobManifestJson(job));
   EXPECT_EQ(sweep::SlurmJobFolderProblem(tmp / "job", job), "");
-  const TunePlan other = Plan("", false, {"tune.seed=4"});
+  const TunePlan other = Plan({"tune.seed=4"});
   EXPECT_NE(sweep::SlurmJobFolderProblem(tmp / "job", TuneSlurmJob(other))
                 .find("is the job folder of tuning " + plan.hash + "; this is tuning " +
                       other.hash),
