@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "../sweep/test_helpers.hpp"
+#include "tune_test_text.hpp"
 #include "quadsmc/simulation/registry.hpp"
 #include "quadsmc/stability/stability_analysis.hpp"
 
@@ -26,38 +27,8 @@ std::string PaperText() { return ReadBytes(std::filesystem::path(QUADSMC_SOURCE_
 // 4 s of flight with the disturbance from 2 s: cheap under the sanitizers.
 const std::vector<std::string> kShort = {"simulation.duration=4.0", "disturbance.onset=2.0"};
 
-/// SOSMC's attitude integral gains for roll and pitch, on a log scale, against the attitude RMSE.
-std::string TuneTable(const std::string& extra = "") {
-  return R"(
-[tune]
-algorithm = "cmaes"
-budget = 10
-population = 5
-seed = 3
-)" + extra + R"(
-[[tune.gain]]
-key = "controllers.sosmc.gamma.roll"
-min = 0.01
-max = 10.0
-scale = "log"
-
-[[tune.gain]]
-key = "controllers.sosmc.gamma.pitch"
-min = 0.01
-max = 10.0
-scale = "log"
-
-[[tune.objective]]
-metric = "whole.roll.rmse"
-
-[[tune.objective]]
-metric = "whole.pitch.rmse"
-weight = 1.0
-)";
-}
-
 TunePlan Plan(const std::string& extra = "", std::vector<std::string> overrides = kShort) {
-  return PlanTune(PaperText() + TuneTable(extra), "paper-tune.toml", overrides);
+  return PlanTune(PaperText() + test::TuneTable(extra), "paper-tune.toml", overrides);
 }
 
 TEST(Tuner, TheTunedCostIsNeverWorseThanTheStartAndTunedTomlFliesTheBestGains) {
@@ -204,7 +175,7 @@ TEST(Tuner, TheRobustStatisticsAreOrderedAsTheyMustBe) {
   // The paper's robustness sweep: a perturbed plant per sample.
   const std::string text =
       ReadBytes(std::filesystem::path(QUADSMC_SOURCE_DIR) / "scenarios/paper-robustness.toml") +
-      TuneTable("samples = 4\nlevel = 0.5\n");
+      test::TuneTable("samples = 4\nlevel = 0.5\n");
   const std::vector<double> gains = {0.4, 0.4};
   std::map<std::string, double> cost;
   for (const char* stat : {"mean", "quantile", "cvar"}) {
