@@ -18,9 +18,13 @@ packages=(
 # npm is on PATH.
 command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 
+# One dpkg-query for every package (one call per package costs half a second); it exits 1
+# when a package is unknown to dpkg, which is what the loop below finds out.
+installed=" $( (dpkg-query -W -f='${Package}\t${Status}\n' "${packages[@]}" 2>/dev/null || true) |
+              awk -F'\t' '$2 == "install ok installed" { printf "%s ", $1 }') "
 missing=()
 for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  [[ $installed == *" $p "* ]] || missing+=("$p")
 done
 
 if [ ${#missing[@]} -eq 0 ]; then

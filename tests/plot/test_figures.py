@@ -255,6 +255,56 @@ class RenderTest(unittest.TestCase):
                 self.assertGreater(box.y0, 0.0, name)
                 self.assertGreater(box.height, 0.0, name)
 
+    def test_labels_stay_inside_the_figure_and_off_other_panels(self):
+        # The grids have fixed margins (no layout engine): every tick label, axis label, title
+        # and scale factor must still fit, and none may cross another panel or its labels.
+        def boxes(ax):
+            texts = [ax.title, ax._left_title, ax.xaxis.label, ax.yaxis.label,
+                     ax.yaxis.get_offset_text(), ax.xaxis.get_offset_text()]
+            out = [(t.get_text(), t.get_window_extent()) for t in texts
+                   if t.get_visible() and t.get_text()]
+            # Tick labels of the ticks drawn: those inside the axes' span (matplotlib also keeps
+            # the ticks just beyond the view, undrawn).
+            panel = ax.get_window_extent()
+            for labels, k in ((ax.get_xticklabels(), 0), (ax.get_yticklabels(), 1)):
+                for t in labels:
+                    box = t.get_window_extent()
+                    middle = (box.x0 + box.x1) / 2 if k == 0 else (box.y0 + box.y1) / 2
+                    lo, hi = (panel.x0, panel.x1) if k == 0 else (panel.y0, panel.y1)
+                    if t.get_visible() and t.get_text() and lo - 0.5 <= middle <= hi + 0.5:
+                        out.append((t.get_text(), box))
+            return out
+
+        for name in figures.DRAW:
+            if name == "fig3_trajectory_3d":  # one 3-D axes in a fixed box, its own margins
+                continue
+            fig = self.render(name)
+            width, height = fig.canvas.get_width_height()
+            panels = [ax for ax in fig.axes if ax.axison]
+            legends = [ax.get_legend().get_window_extent() for ax in fig.axes
+                       if not ax.axison and ax.get_legend() is not None]
+            labels = {id(ax): boxes(ax) for ax in panels}
+            for ax in panels:
+                where = f"{name}: {ax.get_title(loc='left')}"
+                for text, box in labels[id(ax)]:
+                    self.assertTrue(box.x0 >= 0 and box.y0 >= 0 and box.x1 <= width
+                                    and box.y1 <= height, f"{where}: {text!r} leaves the figure")
+                    for legend in legends:
+                        self.assertFalse(box.overlaps(legend), f"{where}: {text!r} under the legend")
+                    for other in panels:
+                        if other is ax:
+                            continue
+                        self.assertFalse(box.overlaps(other.get_window_extent()),
+                                         f"{where}: {text!r} over {other.get_title(loc='left')}")
+                        for other_text, other_box in labels[id(other)]:
+                            self.assertFalse(box.overlaps(other_box),
+                                             f"{where}: {text!r} over {other_text!r}")
+                # The title clears the panel's own scale factor (1e-3) when it has one.
+                offset = ax.yaxis.get_offset_text()
+                if offset.get_text():
+                    self.assertFalse(offset.get_window_extent().overlaps(
+                        ax._left_title.get_window_extent()), f"{where}: title over {offset}")
+
     def test_every_panel_has_units(self):
         for name in ("fig4_states", "fig5_attitude_errors", "fig6_inputs", "sliding_variables",
                      "input_spectra", "metrics_chart"):

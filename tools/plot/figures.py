@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
-from matplotlib.ticker import MaxNLocator, NullLocator  # noqa: E402
+from matplotlib.ticker import LogLocator, MaxNLocator, NullLocator  # noqa: E402
 
 import claims  # noqa: E402
 import decimate  # noqa: E402
@@ -35,6 +35,9 @@ import plot_style  # noqa: E402
 MAX_POINTS = 4000
 # Lines of a diverged run are clipped to the completed runs' range plus this share of it.
 CLIP_MARGIN = 0.15
+# Above this span [decades] a logarithmic axis keeps two minor ticks per decade (where matplotlib
+# labels none of them anyway).
+LOG_MINOR_DECADES = 2.0
 # Welch spectrum: segment length (samples, at most) and overlap.
 PSD_SEGMENT = 1024
 
@@ -89,6 +92,40 @@ class Plot:
 
 # ---------------------------------------------------------------------------------------------
 # Helpers
+
+
+# Fixed margins and gaps of the figure grids [in]: room for the tick labels and axis label on the
+# left of each column, the tick labels and title between rows, the time label under the last row;
+# the legend is a band of its own across the top. Fixed boxes instead of constrained layout:
+# constrained layout measures every tick label's box and draws each figure twice, most of a
+# figure's time; these fit the labels of every figure (tests/plot/test_figures.py checks that no
+# label leaves the figure or crosses another panel).
+MARGIN_LEFT_IN, MARGIN_RIGHT_IN, MARGIN_BOTTOM_IN = 0.62, 0.12, 0.40
+GAP_WIDTH_IN, GAP_HEIGHT_IN = 0.78, 0.42
+LEGEND_ROW_IN, LEGEND_PAD_IN = 0.15, 0.06  # a row of legend entries; the band's padding
+LEGEND_GAP_IN = 0.24  # between the legend band and the first row's titles
+TITLE_OVER_OFFSET_PT = 8.0  # a title raised over its y axis' scale factor: one line of text
+
+
+def fixed_grid(fig, nrows: int, ncols: int, legend_entries: int, height_ratios=None,
+               width_ratios=None, bottom_in: float = MARGIN_BOTTOM_IN,
+               gap_height_in: float = GAP_HEIGHT_IN):
+    """(legend band rectangle, GridSpec of the panels) with margins and gaps fixed in inches;
+    the band is as tall as the legend's rows (legend_columns per row)."""
+    width, height = fig.get_size_inches()
+    rows = math.ceil(legend_entries / max(legend_columns(fig, legend_entries), 1))
+    legend_in = LEGEND_PAD_IN + LEGEND_ROW_IN * rows
+    top_in = legend_in + LEGEND_GAP_IN
+    inner_w = width - MARGIN_LEFT_IN - MARGIN_RIGHT_IN
+    inner_h = height - top_in - bottom_in
+    # GridSpec's spaces are fractions of the mean cell: the gap over the mean cell size.
+    cell_w = (inner_w - GAP_WIDTH_IN * (ncols - 1)) / ncols
+    cell_h = (inner_h - gap_height_in * (nrows - 1)) / nrows
+    gs = fig.add_gridspec(nrows, ncols, height_ratios=height_ratios, width_ratios=width_ratios,
+                          left=MARGIN_LEFT_IN / width, right=1.0 - MARGIN_RIGHT_IN / width,
+                          bottom=bottom_in / height, top=1.0 - top_in / height,
+                          wspace=GAP_WIDTH_IN / cell_w, hspace=gap_height_in / cell_h)
+    return (0.0, 1.0 - legend_in / height, 1.0, legend_in / height), gs
 
 
 def finite(y: np.ndarray) -> np.ndarray:
@@ -164,11 +201,9 @@ def clip_to_completed(ax, completed: list, diverged: list):
     ax.set_ylim(lo - CLIP_MARGIN * span, hi + CLIP_MARGIN * span)
 
 
-def legend_row(fig, gs_cell, plot: Plot, reference: str | None, extra_handles=(),
-               onset: bool = True, divergence: bool = True):
-    """A legend in its own axes (a row of the grid), so constrained layout keeps it clear."""
-    ax = fig.add_subplot(gs_cell)
-    ax.axis("off")
+def legend_handles(plot: Plot, reference: str | None, extra_handles=(), onset: bool = True,
+                   divergence: bool = True) -> list:
+    """The entries of a time figure's legend: the reference, the runs, onset and divergence."""
     handles = []
     if reference:
         handles.append(Line2D([], [], label=reference, **plot_style.REFERENCE_STYLE))
@@ -182,8 +217,15 @@ def legend_row(fig, gs_cell, plot: Plot, reference: str | None, extra_handles=()
         handles.append(Line2D([], [], marker="x", color="#444444", linestyle="none",
                               label="divergence"))
     handles.extend(extra_handles)
+    return handles
+
+
+def legend_row(fig, rect, handles: list, **kwargs):
+    """A legend in its own axes (the band above the grid), so it never covers a panel."""
+    ax = fig.add_axes(rect)
+    ax.axis("off")
     ax.legend(handles=handles, loc="center", ncol=legend_columns(fig, len(handles)),
-              handlelength=3.0, columnspacing=1.5, borderaxespad=0.0)
+              **({"handlelength": 3.0, "columnspacing": 1.5, "borderaxespad": 0.0} | kwargs))
     return ax
 
 
@@ -216,7 +258,7 @@ def column(run: RunData, name: str) -> np.ndarray:
 
 def fig3_trajectory_3d(fig, plot: Plot):
     """Paper Fig. 3: reference and flown paths in 3-D."""
-    # Constrained layout does not handle 3-D axes: fixed placement, legend on top.
+    # Fixed placement, legend on top (a 3-D axes fills its box with its own margins).
     legend_ax = fig.add_axes([0.02, 0.84, 0.96, 0.15])
     legend_ax.axis("off")
     ax = fig.add_axes([0.0, 0.0, 0.92, 0.86], projection="3d")
@@ -299,14 +341,15 @@ def _state_grid(fig, plot: Plot, columns: list, labels: list, reference: str | N
     """Shared layout of fig4 / fig5 / sliding variables: a legend row, then 3 x 2 (or 3 x 1)."""
     ncols = 2 if len(columns) == 6 else 1
     nrows = math.ceil(len(columns) / ncols)
-    gs = fig.add_gridspec(nrows + 1, ncols, height_ratios=[0.32] + [1.0] * nrows)
-    legend_row(fig, gs[0, :], plot, reference)
+    handles = legend_handles(plot, reference)
+    band, gs = fixed_grid(fig, nrows, ncols, len(handles))
+    legend_row(fig, band, handles)
     runs = plot.with_data
     axes = []
     for k, (name, label) in enumerate(zip(columns, labels)):
         # Column-major order as in the paper: (a)-(c) position left, (d)-(f) attitude right.
         row, col = (k % nrows, k // nrows)
-        ax = fig.add_subplot(gs[row + 1, col], sharex=axes[0] if axes else None)
+        ax = fig.add_subplot(gs[row, col], sharex=axes[0] if axes else None)
         axes.append(ax)
         ax.set_title(f"({PANEL[k]}) {label.split(' [')[0]}", loc="left")
         ax.set_ylabel(label)
@@ -367,15 +410,17 @@ def sliding_variables(fig, plot: Plot):
 
 def fig6_inputs(fig, plot: Plot):
     """Paper Fig. 6: u1..u4 against time, and the zoomed window where chattering shows."""
-    gs = fig.add_gridspec(5, 2, height_ratios=[0.3, 1, 1, 1, 1], width_ratios=[1.6, 1.0])
     zoom_handle = Patch(facecolor="#dddddd", edgecolor="none",
                         label=f"zoom {plot.zoom[0]:g}-{plot.zoom[1]:g} s")
-    legend_row(fig, gs[0, :], plot, None, extra_handles=[zoom_handle])
+    handles = legend_handles(plot, None, extra_handles=[zoom_handle])
+    # Taller gaps: u4's scale factor (1e-3) sits above its panel, under the title.
+    band, gs = fixed_grid(fig, 4, 2, len(handles), width_ratios=[1.6, 1.0], gap_height_in=0.54)
+    legend_row(fig, band, handles)
     runs = plot.with_data
     full0 = zoom0 = None
     for k, u in enumerate(outdir_io.INPUTS):
-        ax = fig.add_subplot(gs[k + 1, 0], sharex=full0)
-        az = fig.add_subplot(gs[k + 1, 1], sharex=zoom0)
+        ax = fig.add_subplot(gs[k, 0], sharex=full0)
+        az = fig.add_subplot(gs[k, 1], sharex=zoom0)
         full0, zoom0 = full0 or ax, zoom0 or az
         ax.set_title(f"({PANEL[2 * k]}) {u}", loc="left")
         az.set_title(f"({PANEL[2 * k + 1]}) {u}, {plot.zoom[0]:g}-{plot.zoom[1]:g} s",
@@ -406,20 +451,17 @@ def fig6_inputs(fig, plot: Plot):
 def asosmc_mu(fig, plot: Plot):
     """mu1 and mu2 of every ASOSMC run, per channel (docs/model.md §7)."""
     runs = [r for r in plot.with_data if r.law == "asosmc"]
-    gs = fig.add_gridspec(7, 2, height_ratios=[0.3] + [1.0] * 6)
-    legend_ax = fig.add_subplot(gs[0, :])
-    legend_ax.axis("off")
-    if runs:
-        legend_ax.legend(handles=[Line2D([], [], label=r.label, linewidth=1.3,
-                                         **r.style.kwargs()) for r in runs]
-                         + ([Line2D([], [], color=plot_style.ONSET_COLOR, dashes=(3.0, 2.0),
-                                    label=f"disturbance onset ({plot.onset:g} s)")]
-                            if plot.onset is not None else []),
-                         loc="center", ncol=4, handlelength=3.0)
+    handles = [Line2D([], [], label=r.label, linewidth=1.3, **r.style.kwargs()) for r in runs]
+    if runs and plot.onset is not None:
+        handles.append(Line2D([], [], color=plot_style.ONSET_COLOR, dashes=(3.0, 2.0),
+                              label=f"disturbance onset ({plot.onset:g} s)"))
+    band, gs = fixed_grid(fig, 6, 2, len(handles))
+    if handles:
+        legend_row(fig, band, handles, columnspacing=2.0, borderaxespad=0.5)
     first = None
     for i, ch in enumerate(CHANNELS):
         for j, mu in enumerate(("mu1", "mu2")):
-            ax = fig.add_subplot(gs[i + 1, j], sharex=first)
+            ax = fig.add_subplot(gs[i, j], sharex=first)
             first = first or ax
             ax.set_title(f"({PANEL[2 * i + j]}) {mu}, channel {i + 1} ({ch})", loc="left")
             ax.set_ylabel(f"{mu} [-]")
@@ -463,13 +505,14 @@ def power_spectrum(t: np.ndarray, y: np.ndarray):
 
 def input_spectra(fig, plot: Plot):
     """Power spectrum of u2..u4 per controller: chattering shows as power at high frequency."""
-    gs = fig.add_gridspec(2, 3, height_ratios=[0.32, 1.0])
     cutoff = Line2D([], [], color="#444444", linewidth=0.8, dashes=(1.0, 1.5),
                     label=f"hf cutoff ({plot.hf_cutoff_hz:g} Hz)")
-    legend_row(fig, gs[0, :], plot, None, extra_handles=[cutoff], onset=False, divergence=False)
+    handles = legend_handles(plot, None, extra_handles=[cutoff], onset=False, divergence=False)
+    band, gs = fixed_grid(fig, 1, 3, len(handles))
+    legend_row(fig, band, handles)
     runs = plot.with_data
     for k, u in enumerate(("u2", "u3", "u4")):
-        ax = fig.add_subplot(gs[1, k])
+        ax = fig.add_subplot(gs[0, k])
         unit = "N" if u != "u4" else "N m"
         ax.set_title(f"({PANEL[k]}) {u}", loc="left")
         ax.set_xlabel("f [Hz]")
@@ -499,21 +542,19 @@ def metrics_chart(fig, plot: Plot):
              if any(n in w for w in plot.windows.values())]
     if not names:
         names = ["whole"]
-    gs = fig.add_gridspec(len(names) + 1, 2, height_ratios=[0.3] + [1.0] * len(names))
     hatch = Patch(facecolor="white", edgecolor="#444444", hatch="////",
                   label="window incomplete (run diverged)")
-    legend_ax = fig.add_subplot(gs[0, :])
-    legend_ax.axis("off")
     handles = [Patch(facecolor=r.style.color, label=r.label) for r in plot.runs]
     if any(r.diverged for r in plot.runs):
         handles.append(hatch)
-    legend_ax.legend(handles=handles, loc="center", ncol=min(len(handles), 4))
+    band, gs = fixed_grid(fig, len(names), 2, len(handles), bottom_in=0.25)
+    legend_row(fig, band, handles, handlelength=2.0, columnspacing=2.0, borderaxespad=0.5)
     groups = (("position", ("x", "y", "z"), "m"), ("attitude", ("roll", "pitch", "yaw"), "rad"))
     n = max(len(plot.runs), 1)
     width = 0.8 / n
     for i, wname in enumerate(names):
         for j, (title, axes_names, unit) in enumerate(groups):
-            ax = fig.add_subplot(gs[i + 1, j])
+            ax = fig.add_subplot(gs[i, j])
             ax.set_title(f"({PANEL[2 * i + j]}) {title}, {wname.replace('_', ' ')}", loc="left")
             ax.set_ylabel(f"RMSE [{unit}]")
             ax.set_yscale("log")
@@ -562,10 +603,41 @@ METADATA = {
 }
 
 
+def pin_titles(fig):
+    """Fixes each panel's title just above it, higher where the y axis shows a scale factor
+    (1e-3) under it. matplotlib's own placement measures every tick label of the panel again
+    at each draw, a third of a figure's time."""
+    for ax in fig.axes:
+        text = ax.get_title(loc="left")
+        if not text:
+            continue
+        formatter = ax.yaxis.get_major_formatter()
+        formatter.set_locs(ax.yaxis.get_majorticklocs())
+        pad = plt.rcParams["axes.titlepad"] + (TITLE_OVER_OFFSET_PT if formatter.get_offset()
+                                               else 0.0)
+        ax.set_title(text, loc="left", y=1.0, pad=pad)
+
+
+def thin_log_minor_ticks(fig):
+    """Minor ticks at 2 and 5 times each power of ten on a logarithmic axis spanning more than
+    LOG_MINOR_DECADES decades: unlabelled there, the other six per decade add nothing to read but
+    a third of the figure's drawing time (each tick is a few matplotlib artists)."""
+    for ax in fig.axes:
+        if not ax.axison or not hasattr(ax, "get_yscale") or ax.name != "rectilinear":
+            continue
+        for axis, lim in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+            if axis.get_scale() != "log" or isinstance(axis.get_minor_locator(), NullLocator):
+                continue
+            lo, hi = sorted(lim)
+            if lo > 0.0 and math.log10(hi / lo) > LOG_MINOR_DECADES:
+                axis.set_minor_locator(LogLocator(base=10.0, subs=(2.0, 5.0)))
+
+
 def render(entry: figure_catalog.FigureEntry, plot: Plot):
-    layout = None if entry.name == "fig3_trajectory_3d" else "constrained"
-    fig = plt.figure(figsize=entry.size_in, layout=layout)
+    fig = plt.figure(figsize=entry.size_in)  # no layout engine: fixed_grid places the axes
     DRAW[entry.name](fig, plot)
+    thin_log_minor_ticks(fig)
+    pin_titles(fig)
     return fig
 
 
