@@ -595,6 +595,10 @@ FIGURES = figure_catalog.CATALOG
 
 FORMATS = ("png", "pdf", "svg")
 
+# zlib level of the PNG files: level 1 encodes in 60 % of the default's (6) time, for files 7 %
+# larger (measured on the paper's figures).
+PNG_COMPRESS_LEVEL = 1
+
 # No timestamps or tool versions in the files: two renders are byte-identical.
 METADATA = {
     "png": {"Software": None},
@@ -666,7 +670,8 @@ def save_atomic(fig, path: str, fmt: str):
     """Writes to a temporary name, then renames: a half-written file never has the real name."""
     tmp = f"{path}.tmp"
     try:
-        fig.savefig(tmp, format=fmt, dpi=plot_style.PNG_DPI, metadata=METADATA[fmt])
+        extra = {"pil_kwargs": {"compress_level": PNG_COMPRESS_LEVEL}} if fmt == "png" else {}
+        fig.savefig(tmp, format=fmt, dpi=plot_style.PNG_DPI, metadata=METADATA[fmt], **extra)
         if fmt == "svg":
             with open(tmp, encoding="utf-8") as f:
                 text = canonical_svg_ids(f.read())
