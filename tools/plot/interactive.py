@@ -1,5 +1,5 @@
-"""The interactive part of report.html: the time series decimated for display, the charting
-library (uPlot, installed by `npm ci` in tools/report) and the page script, all inlined.
+"""The interactive part of a run folder's report.html: the time series decimated for display,
+inlined with the charting library and tools/report/report.js (page.py).
 
 The series travel as base64 float32 arrays (a few MB for the paper's run, decoded by the page
 in milliseconds); a line longer than DISPLAY_BUCKETS buckets keeps each bucket's minimum and
@@ -11,21 +11,13 @@ output folder gives the same bytes.
 from __future__ import annotations
 
 import base64
-import json
 import math
-import os
 
 import numpy as np
 
 import decimate
 import outdir_io
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-REPORT_DIR = os.path.normpath(os.path.join(HERE, "..", "report"))
-UPLOT_JS = os.path.join(REPORT_DIR, "node_modules", "uplot", "dist", "uPlot.iife.min.js")
-UPLOT_CSS = os.path.join(REPORT_DIR, "node_modules", "uplot", "dist", "uPlot.min.css")
-PAGE_JS = os.path.join(REPORT_DIR, "report.js")
-PAGE_CSS = os.path.join(REPORT_DIR, "report.css")
+from page import MissingLibrary, library_installed  # noqa: F401  (the tests)
 
 # Buckets across the time axis: about the pixel width of a wide chart, so decimation hides
 # nothing a screen could show at full zoom-out; each bucket gives two points (min and max).
@@ -40,10 +32,6 @@ REFERENCE = {"x": "x_ref", "y": "y_ref", "z": "z_ref",
              "phi": "phi_des", "theta": "theta_des", "psi": "psi_des"}
 CHANNELS = ("x", "y", "z", "roll", "pitch", "yaw")
 SLIDING_UNITS = ("m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
-
-
-class MissingLibrary(Exception):
-    """The charting library is not installed (tools/report/node_modules)."""
 
 
 def _b64(values: np.ndarray) -> str:
@@ -192,34 +180,3 @@ def payload(runs: list, onset, zoom, duration) -> dict:
         "groups": charts,
         "trajectory": _trajectory(runs_with),
     }
-
-
-def _read(path: str) -> str:
-    with open(path, encoding="utf-8") as f:
-        return f.read()
-
-
-def library_installed() -> bool:
-    return os.path.exists(UPLOT_JS) and os.path.exists(UPLOT_CSS)
-
-
-def section_html(data: dict) -> str:
-    """The interactive section: the library, the page script and the data, all inline.
-
-    `</` never occurs inside the inlined scripts' text (it would end the <script> element):
-    the JSON is written with it escaped."""
-    if not library_installed():
-        raise MissingLibrary(
-            f"{UPLOT_JS} not found: install the charting library with `npm ci --prefix "
-            f"{REPORT_DIR}` (scripts/install-deps.sh does it)")
-    text = json.dumps(data, separators=(",", ":"), ensure_ascii=True, allow_nan=False)
-    text = text.replace("</", "<\\/")
-    return "\n".join([
-        f"<style>{_read(UPLOT_CSS)}\n{_read(PAGE_CSS)}</style>",
-        '<section id="interactive"><h2>Time series (interactive)</h2>',
-        '<div id="controls"></div><div id="trajectory-view"></div><div id="charts"></div>',
-        "</section>",
-        f'<script id="report-data" type="application/json">{text}</script>',
-        f"<script>{_read(UPLOT_JS)}</script>",
-        f"<script>{_read(PAGE_JS)}</script>",
-    ])

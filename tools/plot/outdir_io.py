@@ -267,6 +267,7 @@ class SweepSamples:
     status: dict  # controller -> bool array, True where the run completed
     reason: dict  # controller -> list of divergence reasons ("none" for a completed run)
     values: dict  # (controller, metric) -> float64 array; nan where diverged or not existing
+    end_time: dict = None  # controller -> float64 array [s]: the divergence time of a diverged run
 
 
 def load_samples(outdir: str, controllers: list, metrics: list) -> SweepSamples:
@@ -281,7 +282,8 @@ def load_samples(outdir: str, controllers: list, metrics: list) -> SweepSamples:
     rows = _samples_rows(path, header_only=False)
     header = rows[0]
     column = {name: j for j, name in enumerate(header)}
-    wanted = ["sample"] + [f"{c}.{f}" for c in controllers for f in ("status", "reason")] + \
+    wanted = ["sample"] + [f"{c}.{f}" for c in controllers
+                           for f in ("status", "reason", "end_time")] + \
         [f"{c}.{m}" for c in controllers for m in metrics]
     missing = [name for name in wanted if name not in column]
     if missing:
@@ -303,7 +305,7 @@ def load_samples(outdir: str, controllers: list, metrics: list) -> SweepSamples:
             raise InputError(f"{path}: line {line}, column sample = {text!r}, expected a sample "
                              "index (an integer >= 0)")
         sample.append(int(text))
-    status, reason, values = {}, {}, {}
+    status, reason, values, end_time = {}, {}, {}, {}
     for c in controllers:
         done = []
         for line, row in enumerate(body, start=2):
@@ -319,6 +321,14 @@ def load_samples(outdir: str, controllers: list, metrics: list) -> SweepSamples:
                                  f"{allowed} for a {text} run")
         status[c] = np.array(done, dtype=bool)
         reason[c] = [cell(line, row, f"{c}.reason") for line, row in enumerate(body, start=2)]
+        ends = []
+        for line, row in enumerate(body, start=2):
+            text = cell(line, row, f"{c}.end_time")
+            if _NUMBER.fullmatch(text) is None:
+                raise InputError(f"{path}: line {line}, column {c}.end_time = {text!r}, expected "
+                                 "the end of the flight in seconds")
+            ends.append(float(text))
+        end_time[c] = np.array(ends)
         for m in metrics:
             name = f"{c}.{m}"
             out = np.full(len(body), np.nan)
@@ -334,4 +344,4 @@ def load_samples(outdir: str, controllers: list, metrics: list) -> SweepSamples:
                                      "a number (nan when the value does not exist)")
                 out[k] = float(text)
             values[(c, m)] = out
-    return SweepSamples(path, np.array(sample, dtype=np.int64), status, reason, values)
+    return SweepSamples(path, np.array(sample, dtype=np.int64), status, reason, values, end_time)

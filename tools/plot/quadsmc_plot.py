@@ -190,18 +190,20 @@ def load_runs(outdir: str, metrics: dict, cache_dir):
     return runs, notes
 
 
+def warn(text: str):
+    print(f"quadsmc_plot: warning: {text}", file=sys.stderr)
+
+
 def interactive_block(runs: list, onset, zoom, duration):
     """The report's interactive section, or a pointer saying why it is missing."""
     import interactive
+    import page
 
-    try:
-        section = interactive.section_html(interactive.payload(runs, onset, zoom, duration))
-    except interactive.MissingLibrary as e:
-        print(f"quadsmc_plot: warning: report.html has no interactive plots: {e}",
-              file=sys.stderr)
-        return report.Interactive(None, f"The interactive plots are missing: {e}.")
-    return report.Interactive(section, "The interactive time series are in report.html (open "
-                                       "it in a browser).")
+    return page.interactive_block(
+        "interactive", "Time series (interactive)",
+        '<div id="controls"></div><div id="trajectory-view"></div><div id="charts"></div>',
+        interactive.payload(runs, onset, zoom, duration), "report.js",
+        "The interactive time series are in report.html (open it in a browser).", warn)
 
 
 def run_tune(args, outdir: str) -> int:

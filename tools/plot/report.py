@@ -75,7 +75,7 @@ class Section:
 
 @dataclass(frozen=True)
 class Interactive:
-    html: str | None  # the interactive section (interactive.section_html); None: not written
+    html: str | None  # the interactive section (page.section_html); None: not written
     note: str  # what the Markdown says in its place
 
 
@@ -554,8 +554,13 @@ def write_report(outdir: str, metrics: dict, manifest: dict, figure_specs, notes
     blocks = build_blocks(metrics, manifest, figure_specs, figures_dir, outdir, notes,
                           chattering, interactive)
     name = metrics.get("scenario") or manifest.get("scenario_name") or "?"
+    return write_documents(outdir, blocks, f"quadsmc reproduction report: {name}")
+
+
+def write_documents(outdir: str, blocks: list, title: str) -> list:
+    """OUTDIR/report.md and OUTDIR/report.html from the same blocks; returns their paths."""
     md_path = os.path.join(outdir, "report.md")
     html_path = os.path.join(outdir, "report.html")
     _write_atomic(md_path, to_markdown(blocks))
-    _write_atomic(html_path, to_html(blocks, f"quadsmc reproduction report: {name}"))
+    _write_atomic(html_path, to_html(blocks, title))
     return [md_path, html_path]

@@ -1,5 +1,5 @@
-"""The figure of a quadsmc tune folder (tune.json + <controller>/history.csv), drawn with
-matplotlib (Agg).
+"""The figure of a quadsmc tune folder (tune.json + <controller>/history.csv, loaded by
+tune_data.py), drawn with matplotlib (Agg).
 
 - tune_convergence: per tuned controller, the best cost so far against the evaluation number
   (a step line), with every evaluation's own cost as a faint dot. Candidates that diverged, were
@@ -13,9 +13,6 @@ one folder are byte-identical.
 
 from __future__ import annotations
 
-import csv
-import json
-import os
 from dataclasses import dataclass
 
 import matplotlib
@@ -27,55 +24,13 @@ import numpy as np  # noqa: E402
 
 import figures  # noqa: E402
 import plot_style  # noqa: E402
-
-
-class TuneFolderError(Exception):
-    """A tune folder whose files are missing or malformed (the message names file and field)."""
-
-
-@dataclass
-class ControllerHistory:
-    name: str
-    evaluation: np.ndarray
-    cost: np.ndarray
-    failed: np.ndarray  # diverged, rejected or invalid
-
-
-@dataclass
-class TuneData:
-    penalty: float
-    budget: int
-    algorithm: str
-    controllers: list
+# load and its types here too: the tests and quadsmc_plot.py reach them through this module.
+from tune_data import ControllerHistory, TuneData, TuneFolderError, load  # noqa: E402,F401
 
 
 @dataclass
 class Entry:
     name: str
-
-
-def load(outdir: str) -> TuneData:
-    path = os.path.join(outdir, "tune.json")
-    try:
-        with open(path, encoding="utf-8") as f:
-            j = json.load(f)
-        penalty, budget, algorithm = float(j["penalty"]), int(j["budget"]), str(j["algorithm"])
-        names = [str(c["name"]) for c in j["controllers"]]
-    except (OSError, ValueError, KeyError, TypeError) as e:
-        raise TuneFolderError(f"{path}: not a quadsmc tune.json ({e})") from e
-    controllers = []
-    for name in names:
-        hpath = os.path.join(outdir, name, "history.csv")
-        try:
-            with open(hpath, newline="", encoding="utf-8") as f:
-                rows = list(csv.DictReader(f))
-            evaluation = np.array([int(r["evaluation"]) for r in rows], dtype=float)
-            cost = np.array([float(r["cost"]) for r in rows])
-            failed = np.array([r["status"] != "flown" for r in rows])
-        except (OSError, ValueError, KeyError) as e:
-            raise TuneFolderError(f"{hpath}: not a quadsmc history.csv ({e})") from e
-        controllers.append(ControllerHistory(name, evaluation, cost, failed))
-    return TuneData(penalty, budget, algorithm, controllers)
 
 
 def draw_convergence(data: TuneData):

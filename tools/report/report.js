@@ -2,27 +2,19 @@
 // charts drawn with uPlot, one per signal, every controller on each; linked time cursors and
 // zoom; controllers toggled on and off; a rotatable 3-D trajectory view. The data are the
 // JSON in <script id="report-data">, written by tools/plot/interactive.py: float32 arrays in
-// base64, min/max-decimated for display (the CSV files keep the full resolution).
+// base64, min/max-decimated for display (the CSV files keep the full resolution). The shared
+// helpers are page.js's.
 (function () {
   "use strict";
 
-  const data = JSON.parse(document.getElementById("report-data").textContent);
+  const { decode, fmt, button, chartWidth } = window.quadsmcPage;
+  const data = window.quadsmcPage.data();
   const CHART_HEIGHT = 170;
   const REFERENCE_COLOR = "#000000";
   const ONSET_COLOR = "#7f7f7f";
   // A diverged run is clipped to the completed runs' range plus this share of it when it goes
   // more than one span beyond (as the static figures do: tools/plot/figures.py).
   const CLIP_MARGIN = 0.15;
-
-  function decode(b64) {
-    const bin = atob(b64);
-    const bytes = new Uint8Array(bin.length);
-    for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
-    const f = new Float32Array(bytes.buffer);
-    const out = new Array(f.length);
-    for (let i = 0; i < f.length; i++) out[i] = Number.isNaN(f[i]) ? null : f[i];
-    return out;
-  }
 
   const time = data.time ? decode(data.time) : [];
   const runByName = {};
@@ -33,22 +25,10 @@
   let syncing = false;
   let cursorTime = null;
 
-  function fmt(v, digits) {
-    if (v == null || !Number.isFinite(v)) return "–";
-    return Number(v.toPrecision(digits || 4)).toString();
-  }
-
   // ---------------------------------------------------------------------------------------
   // Controls: one checkbox per controller, time windows, the reading guide.
 
   const controls = document.getElementById("controls");
-  function button(text, onClick) {
-    const b = document.createElement("button");
-    b.type = "button";
-    b.textContent = text;
-    b.addEventListener("click", onClick);
-    return b;
-  }
   function setTimeWindow(min, max) {
     if (!charts.length) return;
     syncing = true;
@@ -58,25 +38,11 @@
   const tMin = time.length ? time[0] : 0;
   const tMax = time.length ? time[time.length - 1] : 1;
 
-  const toggles = document.createElement("span");
-  toggles.className = "toggles";
-  data.runs.forEach((r) => {
-    const label = document.createElement("label");
-    label.className = "toggle";
-    const box = document.createElement("input");
-    box.type = "checkbox";
-    box.checked = true;
-    box.dataset.controller = r.name;
-    box.addEventListener("change", () => setController(r.name, box.checked));
-    const swatch = document.createElement("span");
-    swatch.className = "swatch";
-    swatch.style.background = r.color;
-    label.append(box, swatch, document.createTextNode(
-      " " + r.name + (r.diverged ? " (diverged" + (r.divergence_time != null ?
-        " at " + fmt(r.divergence_time, 4) + " s" : "") + ")" : "")));
-    toggles.append(label);
-  });
-  controls.append(toggles);
+  controls.append(window.quadsmcPage.toggles(data.runs.map((r) => ({
+    name: r.name, color: r.color,
+    note: r.diverged ? " (diverged" + (r.divergence_time != null ?
+      " at " + fmt(r.divergence_time, 4) + " s" : "") + ")" : "",
+  })), (name, on) => setController(name, on)));
   const windows = document.createElement("span");
   windows.className = "windows";
   windows.append(button("whole run", () => setTimeWindow(tMin, tMax)));
@@ -191,10 +157,6 @@
     };
   }
 
-  function chartWidth(container) {
-    return Math.max(280, Math.floor(container.getBoundingClientRect().width) - 4);
-  }
-
   function makeChart(container, spec) {
     const series = [{ label: "t [s]", value: (u, v) => (v == null ? "–" : v.toFixed(3)) }];
     const columns = [time];
@@ -248,6 +210,7 @@
       },
     };
     const u = new uPlot(opts, columns, container);
+    window.quadsmcPage.fitWidth(u, container, CHART_HEIGHT);
     charts.push({ u: u, lines: lines, container: container });
   }
 
@@ -439,14 +402,6 @@
     });
   });
   trajectory.draw();
-
-  let resizeTimer = null;
-  window.addEventListener("resize", () => {
-    clearTimeout(resizeTimer);
-    resizeTimer = setTimeout(() => {
-      charts.forEach((c) => c.u.setSize({ width: chartWidth(c.container), height: CHART_HEIGHT }));
-      trajectory.draw();
-    }, 150);
-  });
-  document.body.dataset.reportReady = "true";  // the browser test waits for it
+  window.quadsmcPage.onResize(() => trajectory.draw());
+  window.quadsmcPage.ready();
 })();
