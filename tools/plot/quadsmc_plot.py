@@ -3,12 +3,14 @@
 
 usage: quadsmc_plot.py OUTDIR [--formats png,pdf,svg|none] [--zoom T0,T1] [--no-report] [--quiet]
 
-A `quadsmc run` folder (metrics.json): OUTDIR/report.html (interactive: the time series with the
-charting library inlined, interactive.py) and OUTDIR/report.md; static figures
-OUTDIR/figures/<figure>.<format> only for the formats asked (default none), drawn in parallel
-processes. A `quadsmc sweep` or `merge` folder (samples.csv and summary.json, no metrics.json):
-OUTDIR/figures/sweep_*.<format> (default: png; no report; sweep_figures.py). A `quadsmc tune`
-folder (tune.json): OUTDIR/figures/tune_convergence.<format> (default: png; tune_figures.py).
+Every folder gets OUTDIR/report.html (interactive, self-contained: the charting library and the
+data inlined, page.py) and OUTDIR/report.md; static figures OUTDIR/figures/<figure>.<format> only
+for the formats asked (default none). A `quadsmc run` folder (metrics.json): the time series
+(interactive.py), figures drawn in parallel processes (figures.py). A `quadsmc sweep` or `merge`
+folder (samples.csv and summary.json, no metrics.json): the completion, the paired verdicts and
+the distributions (sweep_page.py; figures sweep_*, sweep_figures.py). A `quadsmc tune` folder
+(tune.json): the ranking and the convergence (tune_page.py; figure tune_convergence,
+tune_figures.py).
 
 Exit codes:
   0  report (and the figures asked for) written
@@ -34,7 +36,6 @@ import report  # noqa: E402
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_NO_MATPLOTLIB = 0, 1, 2, 4
 ALL_FORMATS = ("png", "pdf", "svg")
-SWEEP_FORMATS = "png"  # a sweep folder's default (a run folder's: ALL_FORMATS)
 DEFAULT_ZOOM_LENGTH = 2.0  # [s]: fig6's zoom window, 30-32 s for the paper's scenario
 DEFAULT_HF_CUTOFF_HZ = 10.0  # the metrics' default (MetricsConfig::hf_cutoff_hz)
 
@@ -105,11 +106,10 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="exit codes: 0 written; 1 unexpected failure; 2 usage or input error; "
                "4 matplotlib/numpy missing (report written without figures)")
     p.add_argument("outdir", metavar="OUTDIR",
-                   help="output folder of `quadsmc run`, or of `quadsmc sweep` / `merge`")
+                   help="output folder of `quadsmc run`, `sweep`, `merge` or `tune`")
     p.add_argument("--formats", default=None,
                    help="static figures: a comma-separated subset of png,pdf,svg, or none "
-                        "(default: none for a run, whose report.html is interactive; png for a "
-                        "sweep)")
+                        "(default: none; report.html is interactive)")
     p.add_argument("--zoom", default=None, metavar="T0,T1",
                    help="fig6 zoom window [s] (default: the disturbance onset + 2 s, 30,32 for "
                         "the paper)")
@@ -129,27 +129,56 @@ def missing_plotting_library(error: ImportError) -> str:
             "interpreter that has matplotlib and numpy")
 
 
-def run_sweep(args, outdir: str) -> int:
-    """The figures of a sweep folder (sweep_figures.py); no report."""
-    formats = parse_formats(args.formats or SWEEP_FORMATS)
+def _folder_page(args, outdir: str, kind: str, load, draw_figures, write_page) -> int:
+    """A sweep or tune folder: report.md and the interactive report.html (write_page(outdir,
+    data, warn)) unless --no-report, and the static figures (draw_figures(data, directory,
+    formats) -> paths, which imports matplotlib) only for the formats asked. load(outdir) checks
+    the folder first: malformed input is exit 2 before anything is written."""
+    formats = parse_formats(args.formats) if args.formats is not None else ()
     if args.zoom is not None:
         raise UsageError(f"--zoom = {args.zoom!r}: applies to the time series of a `quadsmc run` "
-                         f"folder; {outdir} is a sweep folder")
-    outdir_io.load_sweep_summary(outdir)  # malformed input is exit 2 even without numpy
-    if not formats:
-        return EXIT_OK  # --formats none: a sweep folder has no interactive report yet
+                         f"folder; {outdir} is a {kind} folder")
     try:
-        import sweep_figures  # imports numpy and matplotlib
+        import numpy  # noqa: F401  (the histograms, the running minima)
     except ImportError as e:
         print(f"quadsmc_plot: {missing_plotting_library(e)}", file=sys.stderr)
         return EXIT_NO_MATPLOTLIB
-    data = sweep_figures.load(outdir)
+    data = load(outdir)
+    code = EXIT_OK
+    written = []
     directory = os.path.join(outdir, "figures")
-    written = sweep_figures.write_sweep_figures(data, directory, formats)
-    if not args.quiet:
-        print(f"figures: {directory} ({len(written) // len(formats)} sweep figures x "
-              f"{len(formats)} formats: {','.join(formats)})")
-    return EXIT_OK
+    if formats:
+        try:
+            written = draw_figures(data, directory, formats)
+        except ImportError as e:
+            print(f"quadsmc_plot: {missing_plotting_library(e)}", file=sys.stderr)
+            code = EXIT_NO_MATPLOTLIB
+    if not args.no_report:
+        write_page(outdir, data, warn)
+    if not args.quiet and not args.no_summary:
+        if written:
+            print(f"figures: {directory} ({len(written) // len(formats)} {kind} figures x "
+                  f"{len(formats)} formats: {','.join(formats)})")
+        if not args.no_report:
+            print(f"report:  {os.path.join(outdir, 'report.html')} and report.md")
+    return code
+
+
+def run_sweep(args, outdir: str) -> int:
+    """A sweep folder's page (sweep_page.py) and, when asked, figures (sweep_figures.py)."""
+    import sweep_page
+
+    outdir_io.load_sweep_summary(outdir)  # malformed input is exit 2 even without numpy
+
+    def load(folder):
+        import sweep_data
+        return sweep_data.load(folder)
+
+    def draw(data, directory, formats):
+        import sweep_figures  # imports matplotlib
+        return sweep_figures.write_sweep_figures(data, directory, formats)
+
+    return _folder_page(args, outdir, "sweep", load, draw, sweep_page.write)
 
 
 class Progress:
@@ -207,27 +236,21 @@ def interactive_block(runs: list, onset, zoom, duration):
 
 
 def run_tune(args, outdir: str) -> int:
-    """The convergence figure of a tune folder (tune_figures.py); no report."""
-    formats = parse_formats(args.formats or SWEEP_FORMATS)
-    if args.zoom is not None:
-        raise UsageError(f"--zoom = {args.zoom!r}: applies to the time series of a `quadsmc run` "
-                         f"folder; {outdir} is a tune folder")
-    if not formats:
-        return EXIT_OK
-    try:
-        import tune_figures  # imports numpy and matplotlib
-    except ImportError as e:
-        print(f"quadsmc_plot: {missing_plotting_library(e)}", file=sys.stderr)
-        return EXIT_NO_MATPLOTLIB
-    try:
-        data = tune_figures.load(outdir)
-    except tune_figures.TuneFolderError as e:
-        raise UsageError(str(e)) from e
-    directory = os.path.join(outdir, "figures")
-    written = tune_figures.write_tune_figures(data, directory, formats)
-    if not args.quiet:
-        print(f"figures: {directory} (the convergence figure x {len(written)} formats)")
-    return EXIT_OK
+    """A tune folder's page (tune_page.py) and, when asked, the convergence figure."""
+    import tune_page
+
+    def load(folder):
+        import tune_data
+        try:
+            return tune_data.load(folder)
+        except tune_data.TuneFolderError as e:
+            raise UsageError(str(e)) from e
+
+    def draw(data, directory, formats):
+        import tune_figures  # imports matplotlib
+        return tune_figures.write_tune_figures(data, directory, formats)
+
+    return _folder_page(args, outdir, "tune", load, draw, tune_page.write)
 
 
 def run(argv) -> int:
