@@ -211,7 +211,7 @@ PlotOutcome RunPlotStep(const std::filesystem::path& outdir, const std::string& 
     if (errno != EINTR) break;
   }
   o.exit_code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
-  // A run folder gets a report as well; a sweep folder (samples.csv, summary.json) figures only.
+  // Every folder (run, sweep, tune) gets report.md and report.html; figures only when asked.
   std::error_code ec;
   const bool report = std::filesystem::exists(outdir / "report.md", ec);
   const bool figures = !report || (!formats.empty() && formats != "none");
@@ -239,8 +239,8 @@ void AddFormatsOption(CLI::App& command) {
   command
       .add_option("--formats", FormatsStorage(),
                   "static figures besides report.html: png, pdf, svg, a comma-separated list "
-                  "of them, or none (default: [output] formats, none, for a run; png for a "
-                  "sweep)")
+                  "of them, or none (default: [output] formats, none, for a run; none for a "
+                  "sweep or tune folder)")
       ->check(CLI::Validator(CheckFigureFormats, "FORMATS", "figure formats"))
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
 }

@@ -198,12 +198,13 @@ def win_bars_html(data: sweep_data.SweepData) -> str:
     out = ['<h3>Paired wins (share of all samples)</h3>', '<div class="winbars">']
     for p in data.summary["paired"]:
         a, b = p["a"], p["b"]
-        parts = ((p["a_wins"], data.styles[a].color, f"{a} wins"),
-                 (p["ties"], TIE_COLOR, "ties"),
-                 (p["b_wins"], data.styles[b].color, f"{b} wins"))
+        parts = ((p["a_wins"], data.styles[a].color, f"{a} wins", "seg"),
+                 (p["ties"], TIE_COLOR, "ties", "seg tie"),
+                 (p["b_wins"], data.styles[b].color, f"{b} wins", "seg"))
         segs = "".join(
-            f'<span class="seg" style="width:{100.0 * n / data.count:.3f}%;background:{col}" '
-            f'title="{html.escape(what)}: {n}">{n if n else ""}</span>' for n, col, what in parts)
+            f'<span class="{cls}" style="width:{100.0 * n / data.count:.3f}%;background:{col}" '
+            f'title="{html.escape(what)}: {n}">{n if n else ""}</span>'
+            for n, col, what, cls in parts)
         out.append(f'<div class="winbar" data-pair="{html.escape(a)}/{html.escape(b)}">'
                    f'<span class="label">{html.escape(p["metric"])}: {html.escape(a)} vs '
                    f'{html.escape(b)}</span><span class="bar">{segs}</span></div>')
