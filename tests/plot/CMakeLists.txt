@@ -2,7 +2,7 @@
 # the interpreter cmake/QuadsmcPlotPython.cmake found. Without one they are reported skipped.
 include(${PROJECT_SOURCE_DIR}/cmake/QuadsmcPlotPython.cmake)
 
-set(quadsmc_plot_test_modules test_claims test_figures test_interactive test_ladder test_plot_cli test_tune
+set(quadsmc_plot_test_modules test_claims test_figures test_interactive test_ladder test_pages test_plot_cli test_tune
     test_ranking test_real_run test_sweep)
 
 if(NOT QUADSMC_PLOT_PYTHON_WORKS)

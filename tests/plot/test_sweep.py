@@ -67,9 +67,9 @@ def figure_bytes(folder: str) -> dict:
 
 @cli_support.requires_cli
 class SweepFiguresTest(cli_support.SweptOnce, unittest.TestCase):
-    """One real sweep, its figures drawn by `quadsmc sweep` itself."""
+    """One real sweep, its figures (asked with --formats png) drawn by `quadsmc sweep` itself."""
 
-    sweep_args = ("--threads", "2")
+    sweep_args = ("--threads", "2", "--formats", "png")
 
     @classmethod
     def setUpClass(cls):
@@ -96,13 +96,14 @@ class SweepFiguresTest(cli_support.SweptOnce, unittest.TestCase):
         return [a for ax in fig.axes for a in ax.get_children() if a.get_gid() == gid]
 
     def test_sweep_draws_the_figures(self):
-        self.assertIn("figures written to", self.sweep.stderr)
+        self.assertIn("figures (png) to", self.sweep.stderr)
         for name in FIGURES:
             path = os.path.join(self.a, "figures", f"{name}.png")
             self.assertTrue(os.path.isfile(path), path)
         names = os.listdir(os.path.join(self.a, "figures"))
-        self.assertEqual(sorted(names), sorted(f"{n}.png" for n in FIGURES))  # PNG by default
-        self.assertFalse(os.path.exists(os.path.join(self.a, "report.md")))
+        self.assertEqual(sorted(names), sorted(f"{n}.png" for n in FIGURES))  # PNG as asked
+        for name in ("report.md", "report.html"):  # and the page, as without --formats
+            self.assertTrue(os.path.isfile(os.path.join(self.a, name)), name)
 
     def test_pngs_have_size_and_ink(self):
         import matplotlib.image as mpimg
@@ -207,7 +208,7 @@ class SweepFiguresTest(cli_support.SweptOnce, unittest.TestCase):
         b = os.path.join(self.tmp, "b")
         shutil.copytree(self.a, b)
         shutil.rmtree(os.path.join(b, "figures"))
-        r = cli_support.run_cli("plot", b)
+        r = cli_support.run_cli("plot", b, "--formats", "png")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(figure_bytes(self.a), figure_bytes(b))
 
@@ -215,7 +216,8 @@ class SweepFiguresTest(cli_support.SweptOnce, unittest.TestCase):
         resumed = os.path.join(self.tmp, "resumed")
         shutil.copytree(self.a, resumed)
         shutil.rmtree(os.path.join(resumed, "figures"))
-        r = cli_support.run_cli("sweep", cli_support.SWEEP_SCENARIO, "--out", resumed, "-q")
+        r = cli_support.run_cli("sweep", cli_support.SWEEP_SCENARIO, "--out", resumed, "-q",
+                                "--formats", "png")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(figure_bytes(self.a), figure_bytes(resumed))
         shards = [os.path.join(self.tmp, f"shard{i}") for i in range(2)]
@@ -225,10 +227,15 @@ class SweepFiguresTest(cli_support.SweptOnce, unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
             self.assertFalse(os.path.exists(os.path.join(d, "figures")), "--no-plot")
         merged = os.path.join(self.tmp, "merged")
-        r = cli_support.run_cli("merge", *shards, "--out", merged)
+        r = cli_support.run_cli("merge", *shards, "--out", merged, "--formats", "png")
         self.assertEqual(r.returncode, 0, r.stderr)
-        self.assertIn("figures written to", r.stderr)
+        self.assertIn("figures (png) to", r.stderr)
         self.assertEqual(figure_bytes(self.a), figure_bytes(merged))
+        # The pages of the three folders are byte-identical too (no time, no random id).
+        for d in (resumed, merged):
+            with open(os.path.join(self.a, "report.html"), "rb") as f, \
+                    open(os.path.join(d, "report.html"), "rb") as g:
+                self.assertEqual(f.read(), g.read(), d)
 
     def test_without_matplotlib_the_sweep_succeeds_and_says_how_to_get_figures(self):
         # An interpreter that cannot import matplotlib: a wrapper that hides it.
@@ -240,13 +247,16 @@ class SweepFiguresTest(cli_support.SweptOnce, unittest.TestCase):
         os.chmod(wrapper, os.stat(wrapper).st_mode | stat.S_IXUSR)
         out = os.path.join(self.tmp, "nompl")
         r = cli_support.run_cli("sweep", cli_support.SWEEP_SCENARIO, "--out", out,
-                                "--python", wrapper, "--set", "sweep.samples=2")
+                                "--python", wrapper, "--set", "sweep.samples=2",
+                                "--formats", "png")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("2 samples flown", r.stdout)
         self.assertIn("figures skipped", r.stderr)
         self.assertIn("cannot import matplotlib", r.stderr)
         self.assertIn("apt-get install python3-matplotlib", r.stderr)
-        self.assertNotIn("report.md", r.stderr)  # a sweep folder gets no report
+        # The page needs numpy only: it is written, the figures are not.
+        self.assertIn("report.md written without figures", r.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(out, "report.html")))
         self.assertFalse(os.path.exists(os.path.join(out, "figures")))
         self.assertTrue(os.path.isfile(os.path.join(out, "summary.json")))
 
@@ -282,7 +292,8 @@ class MalformedSweepTest(cli_support.SweptOnce, unittest.TestCase):
         self.assertEqual(r.returncode, 2, r.stderr)
         for fragment in fragments:
             self.assertIn(fragment, r.stderr)
-        self.assertFalse(os.path.exists(os.path.join(self.out, "figures")), "nothing written")
+        for name in ("figures", "report.md", "report.html"):
+            self.assertFalse(os.path.exists(os.path.join(self.out, name)), "nothing written")
         return r
 
     def test_good_copy_plots(self):

@@ -1,6 +1,7 @@
 """The convergence figure of a `quadsmc tune` folder: a real tuning (seven controllers, 20
-evaluations each, a short flight) drawn by the CLI's plotting step, its best-so-far line checked against history.csv, a
-byte-identical redraw, and a malformed tune.json refused with exit 2.
+evaluations each, a short flight) drawn by the CLI's plotting step (--formats png), its
+best-so-far line checked against history.csv, a byte-identical redraw, the page written by
+default without figures, and a malformed tune.json refused with exit 2.
 """
 
 from __future__ import annotations
@@ -33,7 +34,8 @@ class TuneFigureTest(unittest.TestCase):
         cls.out = os.path.join(cls.tmp, "tune")
         cli_support.run_cli_ok(
             "tune", os.path.join(ROOT, "scenarios", "tune-fair.toml"), "--out", cls.out,
-            "--set", "tune.budget=20", "--set", "simulation.duration=32.0", "--quiet")
+            "--set", "tune.budget=20", "--set", "simulation.duration=32.0", "--quiet",
+            "--formats", "png")
 
     @classmethod
     def tearDownClass(cls):
@@ -54,12 +56,27 @@ class TuneFigureTest(unittest.TestCase):
             self.assertEqual(min(costs), c["best"]["cost"])
 
     def test_a_redraw_is_byte_identical(self):
-        png = os.path.join(self.out, "figures", "tune_convergence.png")
-        with open(png, "rb") as f:
-            first = f.read()
-        subprocess.run([sys.executable, SCRIPT, self.out, "--quiet"], check=True)
-        with open(png, "rb") as f:
-            self.assertEqual(f.read(), first)
+        files = [os.path.join(self.out, "figures", "tune_convergence.png"),
+                 os.path.join(self.out, "report.html"), os.path.join(self.out, "report.md")]
+        first = []
+        for path in files:
+            with open(path, "rb") as f:
+                first.append(f.read())
+        subprocess.run([sys.executable, SCRIPT, self.out, "--quiet", "--formats", "png"],
+                       check=True)
+        for path, before in zip(files, first):
+            with open(path, "rb") as f:
+                self.assertEqual(f.read(), before, path)
+
+    def test_by_default_the_page_alone(self):
+        bare = os.path.join(self.tmp, "bare")
+        shutil.copytree(self.out, bare, ignore=shutil.ignore_patterns("figures", "report.*"))
+        r = subprocess.run([sys.executable, SCRIPT, bare], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("report.html", r.stdout)
+        self.assertTrue(os.path.isfile(os.path.join(bare, "report.html")))
+        self.assertTrue(os.path.isfile(os.path.join(bare, "report.md")))
+        self.assertFalse(os.path.exists(os.path.join(bare, "figures")))
 
     def test_a_malformed_tune_json_is_exit_2_naming_the_file(self):
         bad = os.path.join(self.tmp, "bad")
@@ -69,6 +86,7 @@ class TuneFigureTest(unittest.TestCase):
         r = subprocess.run([sys.executable, SCRIPT, bad], capture_output=True, text=True)
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assertIn("tune.json", r.stderr)
+        self.assertEqual(sorted(os.listdir(bad)), ["tune.json"], "nothing written")
 
 
 if __name__ == "__main__":
