@@ -71,9 +71,28 @@ window.quadsmcPage = (function () {
     onResize(() => u.setSize({ width: chartWidth(container), height: height }));
   }
 
+  // The controls of a page whose charts have one series per controller: a checkbox per entry
+  // {name, color, note} that shows or hides that controller's series in every chart passed to
+  // addChart, and a line of hints under them.
+  const perController = [];  // {u, names}: names[k] is the controller of series k + 1
+  function controlBar(entries, hintText) {
+    const controls = document.getElementById("controls");
+    controls.append(toggles(entries, (name, on) => {
+      perController.forEach((c) => {
+        c.names.forEach((n, k) => { if (n === name) c.u.setSeries(k + 1, { show: on }); });
+      });
+    }));
+    const hint = document.createElement("span");
+    hint.className = "hint";
+    hint.textContent = hintText;
+    controls.append(hint);
+  }
+  function addChart(u, names) { perController.push({ u: u, names: names }); }
+
   function ready() {
     document.body.dataset.reportReady = "true";  // the browser test waits for it
   }
 
-  return { data, decode, fmt, button, toggles, chartWidth, onResize, fitWidth, ready };
+  return { data, decode, fmt, button, toggles, chartWidth, onResize, fitWidth, controlBar,
+           addChart, ready };
 })();

@@ -9,23 +9,11 @@
   const { fmt, fitWidth, chartWidth } = window.quadsmcPage;
   const data = window.quadsmcPage.data();
   const CHART_HEIGHT = 190;
-  const charts = [];  // {u, names}: names[k] is the controller of series k + 1
 
-  function setController(name, on) {
-    charts.forEach((c) => {
-      c.names.forEach((n, k) => { if (n === name) c.u.setSeries(k + 1, { show: on }); });
-    });
-  }
-
-  const controls = document.getElementById("controls");
-  controls.append(window.quadsmcPage.toggles(data.controllers.map((c) => ({
+  window.quadsmcPage.controlBar(data.controllers.map((c) => ({
     name: c.name, color: c.color, note: " (" + c.completed + "/" + data.samples + " completed)",
-  })), setController));
-  const hint = document.createElement("span");
-  hint.className = "hint";
-  hint.textContent = "histograms of the completed runs on common bins · drag: zoom · " +
-    "double-click: whole range · a diverged run has no metrics (counted in the answer above)";
-  controls.append(hint);
+  })), "histograms of the completed runs on common bins · drag: zoom · double-click: whole " +
+    "range · a diverged run has no metrics (counted in the answer above)");
 
   // One histogram: a stepped outline per controller over the bin edges, lightly filled; the
   // first edge twice, so that each outline rises from zero there and falls to zero at the last.
@@ -61,7 +49,7 @@
       series: series,
     }, columns, cell);
     fitWidth(u, cell, CHART_HEIGHT);
-    charts.push({ u: u, names: names });
+    window.quadsmcPage.addChart(u, names);
   }
 
   const host = document.getElementById("charts");

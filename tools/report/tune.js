@@ -10,23 +10,11 @@
   const { fmt, fitWidth, chartWidth } = window.quadsmcPage;
   const data = window.quadsmcPage.data();
   const CHART_HEIGHT = 260;
-  const charts = [];
 
-  function setController(name, on) {
-    charts.forEach((u) => {
-      data.controllers.forEach((c, k) => { if (c.name === name) u.setSeries(k + 1, { show: on }); });
-    });
-  }
-
-  const controls = document.getElementById("controls");
-  controls.append(window.quadsmcPage.toggles(data.controllers.map((c) => ({
+  window.quadsmcPage.controlBar(data.controllers.map((c) => ({
     name: c.name, color: c.color, note: " (" + c.failed + " of " + c.evaluations + " failed)",
-  })), setController));
-  const hint = document.createElement("span");
-  hint.className = "hint";
-  hint.textContent = "drag: zoom · double-click: every evaluation" +
-    (data.decimated ? " · display: min and max of every " + data.bucket + " evaluations" : "");
-  controls.append(hint);
+  })), "drag: zoom · double-click: every evaluation" +
+    (data.decimated ? " · display: min and max of every " + data.bucket + " evaluations" : ""));
 
   function chart(title, yLabel, key, dots) {
     const cell = document.createElement("div");
@@ -55,7 +43,7 @@
       series: series,
     }, columns, cell);
     fitWidth(u, cell, CHART_HEIGHT);
-    charts.push(u);
+    window.quadsmcPage.addChart(u, data.controllers.map((c) => c.name));
   }
 
   chart("Convergence: best cost so far" + (data.log ? " (log)" : ""), "best cost", "best", false);
