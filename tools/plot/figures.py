@@ -595,13 +595,14 @@ FIGURES = figure_catalog.CATALOG
 
 FORMATS = ("png", "pdf", "svg")
 
-# zlib level of the PNG files: level 1 encodes in 60 % of the default's (6) time, for files 7 %
-# larger (measured on the paper's figures).
+# zlib level of the PNG files. An RGB file (the background is opaque: no alpha channel) at level
+# 1 encodes in half the time of matplotlib's RGBA file at level 6, and is 3 % smaller (measured
+# on the paper's fig4).
 PNG_COMPRESS_LEVEL = 1
 
 # No timestamps or tool versions in the files: two renders are byte-identical.
 METADATA = {
-    "png": {"Software": None},
+    "png": {},  # save_png writes no text chunk at all
     "pdf": {"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None},
     "svg": {"Creator": None, "Date": None, "Format": None, "Type": None},
 }
@@ -666,12 +667,30 @@ def canonical_svg_ids(text: str) -> str:
     return pattern.sub(lambda m: mapping[m.group(1)], text)
 
 
+def save_png(fig, path: str):
+    """The figure as an RGB PNG at PNG_DPI: drawn once by Agg (as savefig draws it), encoded by
+    PIL without the alpha channel, with the resolution and no other chunk (no software name)."""
+    from PIL import Image
+
+    dpi = fig.dpi
+    fig.set_dpi(plot_style.PNG_DPI)
+    try:
+        fig.canvas.draw()
+        rgb = np.ascontiguousarray(np.asarray(fig.canvas.buffer_rgba())[..., :3])
+    finally:
+        fig.set_dpi(dpi)
+    Image.fromarray(rgb, "RGB").save(path, format="png", compress_level=PNG_COMPRESS_LEVEL,
+                                     dpi=(plot_style.PNG_DPI, plot_style.PNG_DPI))
+
+
 def save_atomic(fig, path: str, fmt: str):
     """Writes to a temporary name, then renames: a half-written file never has the real name."""
     tmp = f"{path}.tmp"
     try:
-        extra = {"pil_kwargs": {"compress_level": PNG_COMPRESS_LEVEL}} if fmt == "png" else {}
-        fig.savefig(tmp, format=fmt, dpi=plot_style.PNG_DPI, metadata=METADATA[fmt], **extra)
+        if fmt == "png":
+            save_png(fig, tmp)
+        else:
+            fig.savefig(tmp, format=fmt, dpi=plot_style.PNG_DPI, metadata=METADATA[fmt])
         if fmt == "svg":
             with open(tmp, encoding="utf-8") as f:
                 text = canonical_svg_ids(f.read())
@@ -704,9 +723,10 @@ def save_figures(entries, draw, directory: str, formats) -> list:
 # The Plot the worker processes draw: set before they fork, so each inherits it without
 # pickling the time series.
 _FORKED_PLOT = None
-# Heaviest first, so the last figure to start is a light one and the workers finish together.
-_DRAW_ORDER = ("fig6_inputs", "asosmc_mu", "fig4_states", "sliding_variables",
-               "fig5_attitude_errors", "input_spectra", "fig3_trajectory_3d", "metrics_chart")
+# Heaviest first (CPU time of each on the paper's run), so the last figure to start is a light
+# one and the workers finish together.
+_DRAW_ORDER = ("asosmc_mu", "fig6_inputs", "input_spectra", "fig4_states", "sliding_variables",
+               "metrics_chart", "fig5_attitude_errors", "fig3_trajectory_3d")
 
 
 def _draw_in_worker(job):
