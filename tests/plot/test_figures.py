@@ -281,8 +281,8 @@ class RenderTest(unittest.TestCase):
             fig = self.render(name)
             width, height = fig.canvas.get_width_height()
             panels = [ax for ax in fig.axes if ax.axison]
-            legends = [ax.get_legend().get_window_extent() for ax in fig.axes
-                       if not ax.axison and ax.get_legend() is not None]
+            legends = [legend.get_window_extent() for legend in fig.legends]
+            self.assertEqual(len(legends), 1, name)
             labels = {id(ax): boxes(ax) for ax in panels}
             for ax in panels:
                 where = f"{name}: {ax.get_title(loc='left')}"
@@ -323,7 +323,7 @@ class RenderTest(unittest.TestCase):
 
     def test_diverged_run_is_labelled_and_marked(self):
         fig = self.render("fig4_states")
-        texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+        texts = [t.get_text() for t in fig.legends[0].get_texts()]
         self.assertIn("csmc (diverged at 3 s)", texts)
         self.assertIn("divergence", texts)
 

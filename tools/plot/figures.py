@@ -221,12 +221,12 @@ def legend_handles(plot: Plot, reference: str | None, extra_handles=(), onset: b
 
 
 def legend_row(fig, rect, handles: list, **kwargs):
-    """A legend in its own axes (the band above the grid), so it never covers a panel."""
-    ax = fig.add_axes(rect)
-    ax.axis("off")
-    ax.legend(handles=handles, loc="center", ncol=legend_columns(fig, len(handles)),
-              **({"handlelength": 3.0, "columnspacing": 1.5, "borderaxespad": 0.0} | kwargs))
-    return ax
+    """A figure legend centred in its band above the grid, so it never covers a panel (a figure
+    legend, not an axes of its own: an axes costs its ticks and spines)."""
+    return fig.legend(handles=handles, loc="center", bbox_to_anchor=rect,
+                      bbox_transform=fig.transFigure, ncol=legend_columns(fig, len(handles)),
+                      **({"handlelength": 3.0, "columnspacing": 1.5, "borderaxespad": 0.0}
+                         | kwargs))
 
 
 def legend_columns(fig, entries: int) -> int:
@@ -259,8 +259,6 @@ def column(run: RunData, name: str) -> np.ndarray:
 def fig3_trajectory_3d(fig, plot: Plot):
     """Paper Fig. 3: reference and flown paths in 3-D."""
     # Fixed placement, legend on top (a 3-D axes fills its box with its own margins).
-    legend_ax = fig.add_axes([0.02, 0.84, 0.96, 0.15])
-    legend_ax.axis("off")
     ax = fig.add_axes([0.0, 0.0, 0.92, 0.86], projection="3d")
     handles = [Line2D([], [], label="reference", **plot_style.REFERENCE_STYLE)]
     handles += [Line2D([], [], label=r.label, linewidth=1.3, **r.style.kwargs())
@@ -268,8 +266,9 @@ def fig3_trajectory_3d(fig, plot: Plot):
     if any(r.diverged for r in plot.runs):
         handles.append(Line2D([], [], marker="x", color="#444444", linestyle="none",
                               label="last point in view"))
-    legend_ax.legend(handles=handles, loc="center", ncol=legend_columns(fig, len(handles)),
-                     handlelength=3.0)
+    fig.legend(handles=handles, loc="center", bbox_to_anchor=(0.02, 0.84, 0.96, 0.15),
+               bbox_transform=fig.transFigure, ncol=legend_columns(fig, len(handles)),
+               handlelength=3.0)
     runs = plot.with_data
     if not runs:
         ax.text2D(0.5, 0.5, "no time series", transform=ax.transAxes, ha="center")
