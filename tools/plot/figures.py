@@ -17,8 +17,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.ticker import LogLocator, MaxNLocator, NullLocator  # noqa: E402
@@ -617,8 +618,8 @@ def pin_titles(fig):
             continue
         formatter = ax.yaxis.get_major_formatter()
         formatter.set_locs(ax.yaxis.get_majorticklocs())
-        pad = plt.rcParams["axes.titlepad"] + (TITLE_OVER_OFFSET_PT if formatter.get_offset()
-                                               else 0.0)
+        pad = matplotlib.rcParams["axes.titlepad"] + (
+            TITLE_OVER_OFFSET_PT if formatter.get_offset() else 0.0)
         ax.set_title(text, loc="left", y=1.0, pad=pad)
 
 
@@ -638,7 +639,10 @@ def thin_log_minor_ticks(fig):
 
 
 def render(entry: figure_catalog.FigureEntry, plot: Plot):
-    fig = plt.figure(figsize=entry.size_in)  # no layout engine: fixed_grid places the axes
+    # A figure of its own (not pyplot's: its import costs a tenth of a second), no layout
+    # engine: fixed_grid places the axes.
+    fig = Figure(figsize=entry.size_in)
+    FigureCanvasAgg(fig)
     DRAW[entry.name](fig, plot)
     thin_log_minor_ticks(fig)
     pin_titles(fig)
@@ -706,7 +710,7 @@ def save_figures(entries, draw, directory: str, formats) -> list:
     saves it in each format (save_atomic); returns the paths written."""
     os.makedirs(directory, exist_ok=True)
     written = []
-    with plt.rc_context(plot_style.rc_params()):
+    with matplotlib.rc_context(plot_style.rc_params()):
         for spec in entries:
             fig = draw(spec)
             try:
@@ -715,7 +719,10 @@ def save_figures(entries, draw, directory: str, formats) -> list:
                     save_atomic(fig, path, fmt)
                     written.append(path)
             finally:
-                plt.close(fig)
+                if fig.canvas.manager is not None:  # a pyplot figure (sweep, tune)
+                    import matplotlib.pyplot as plt
+
+                    plt.close(fig)
     return written
 
 
