@@ -339,4 +339,9 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    status = main()
+    # Every file is written and closed: leave without the interpreter's teardown, which frees the
+    # time series and each matplotlib object one by one (a fifth of a second after figures).
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
