@@ -151,12 +151,12 @@ int Main(int argc, char** argv, bool& json) {
   std::string plot_dir, plot_python;
   CLI::App* plot_cmd = app.add_subcommand(
       "plot",
-      "Draw the figures (and, for a run, the report) of an existing output folder of quadsmc "
-      "run, sweep or merge.");
+      "Write report.html and report.md (and, with --formats, the figures) of an existing "
+      "output folder of quadsmc run, sweep, merge or tune.");
   plot_cmd
       ->add_option("OUTDIR", plot_dir,
-                   "output folder of quadsmc run, or of quadsmc sweep / merge "
-                   "(samples.csv and summary.json)")
+                   "output folder of quadsmc run, of quadsmc sweep / merge (samples.csv and "
+                   "summary.json) or of quadsmc tune (tune.json)")
       ->required();
   plot_cmd->add_option("--python", plot_python,
                        "Python interpreter (default: found at build "
