@@ -305,6 +305,29 @@ class RenderTest(unittest.TestCase):
                     self.assertFalse(offset.get_window_extent().overlaps(
                         ax._left_title.get_window_extent()), f"{where}: title over {offset}")
 
+    def test_ticks_kept_to_the_view_change_no_pixel(self):
+        # only_ticks_in_view saves matplotlib the ticks it would make and never draw: the
+        # pictures with and without it are the same, pixel for pixel.
+        from unittest import mock
+
+        import numpy as np
+
+        def pixels(name):
+            fig = self.render(name)
+            fig.set_dpi(plot_style.PNG_DPI)
+            fig.canvas.draw()
+            ticks = sum(len(axis.majorTicks) + len(axis.minorTicks)
+                        for ax in fig.axes for axis in (ax.xaxis, ax.yaxis))
+            return np.asarray(fig.canvas.buffer_rgba()).copy(), ticks
+
+        for name in ("fig4_states", "fig6_inputs", "input_spectra", "metrics_chart"):
+            kept, few = pixels(name)
+            with mock.patch.object(figures, "only_ticks_in_view", lambda fig: None):
+                every, many = pixels(name)
+            self.assertEqual(kept.shape, every.shape, name)
+            self.assertTrue(np.array_equal(kept, every), name)
+            self.assertLess(few, many, name)
+
     def test_every_panel_has_units(self):
         for name in ("fig4_states", "fig5_attitude_errors", "fig6_inputs", "sliding_variables",
                      "input_spectra", "metrics_chart"):

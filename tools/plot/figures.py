@@ -22,7 +22,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
-from matplotlib.ticker import LogLocator, MaxNLocator, NullLocator  # noqa: E402
+from matplotlib.ticker import Locator, LogLocator, MaxNLocator, NullLocator  # noqa: E402
 
 import claims  # noqa: E402
 import decimate  # noqa: E402
@@ -638,6 +638,41 @@ def thin_log_minor_ticks(fig):
                 axis.set_minor_locator(LogLocator(base=10.0, subs=(2.0, 5.0)))
 
 
+class InView(Locator):
+    """The locations of another locator that lie in the view (with a hair's margin for
+    rounding). matplotlib makes a tick object, a few artists, for every location it is given
+    and draws only those in view: a third of the paper figures' ticks were never drawn."""
+
+    def __init__(self, inner: Locator):
+        self.inner = inner
+
+    def set_axis(self, axis):
+        super().set_axis(axis)
+        self.inner.set_axis(axis)
+
+    def __call__(self):
+        locs = self.inner()
+        lo, hi = sorted(self.axis.get_view_interval())
+        margin = 1e-9 * max(abs(lo), abs(hi), hi - lo)
+        return [v for v in locs if lo - margin <= v <= hi + margin]
+
+    def tick_values(self, vmin, vmax):
+        return self.inner.tick_values(vmin, vmax)
+
+
+def only_ticks_in_view(fig):
+    """Every 2-D axis of the figure locates its ticks through InView."""
+    for ax in fig.axes:
+        if ax.name != "rectilinear":
+            continue
+        for axis in (ax.xaxis, ax.yaxis):
+            for get, put in ((axis.get_major_locator, axis.set_major_locator),
+                             (axis.get_minor_locator, axis.set_minor_locator)):
+                inner = get()
+                if not isinstance(inner, (InView, NullLocator)):
+                    put(InView(inner))
+
+
 def render(entry: figure_catalog.FigureEntry, plot: Plot):
     # A figure of its own (not pyplot's: its import costs a tenth of a second), no layout
     # engine: fixed_grid places the axes.
@@ -646,6 +681,7 @@ def render(entry: figure_catalog.FigureEntry, plot: Plot):
     DRAW[entry.name](fig, plot)
     thin_log_minor_ticks(fig)
     pin_titles(fig)
+    only_ticks_in_view(fig)
     return fig
 
 
