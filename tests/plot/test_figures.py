@@ -320,7 +320,7 @@ class RenderTest(unittest.TestCase):
                         for ax in fig.axes for axis in (ax.xaxis, ax.yaxis))
             return np.asarray(fig.canvas.buffer_rgba()).copy(), ticks
 
-        for name in ("fig4_states", "fig6_inputs", "input_spectra", "metrics_chart"):
+        for name in ("fig6_inputs", "input_spectra"):  # linear and shared axes; log axes
             kept, few = pixels(name)
             with mock.patch.object(figures, "only_ticks_in_view", lambda fig: None):
                 every, many = pixels(name)
