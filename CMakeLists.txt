@@ -13,6 +13,10 @@ option(QUADSMC_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(QUADSMC_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(QUADSMC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(QUADSMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The AVX lane kernel (src/simulation/lanes_avx.cpp). OFF builds a binary that never executes an
+# AVX instruction, for CPUs without AVX: the kernel's copies of shared inline functions are AVX
+# code that the linker may pick for the whole program (docs/performance.md, "Flights in lanes").
+option(QUADSMC_AVX_KERNEL "Build the AVX lane kernel" ON)
 # The Python module (python/, docs/python.md; needs pybind11-dev). Off by default under the
 # sanitizers: an ASan-built extension cannot be loaded into the system interpreter, which is not
 # built with ASan (the ASan runtime must come first in the process).

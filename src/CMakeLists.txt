@@ -9,7 +9,13 @@ foreach(concern IN LISTS QUADSMC_CORE_CONCERNS)
   list(APPEND QUADSMC_CORE_SOURCES ${concern_sources})
 endforeach()
 
+if(NOT QUADSMC_AVX_KERNEL)
+  list(REMOVE_ITEM QUADSMC_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/simulation/lanes_avx.cpp)
+endif()
 add_library(quadsmc ${QUADSMC_CORE_SOURCES})
+if(NOT QUADSMC_AVX_KERNEL)
+  target_compile_definitions(quadsmc PRIVATE QUADSMC_NO_AVX_KERNEL)
+endif()
 add_library(quadsmc::quadsmc ALIAS quadsmc)
 target_include_directories(quadsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                           $<INSTALL_INTERFACE:include>)

@@ -22,8 +22,12 @@ std::string_view LaneKernelName(LaneKernel kernel) {
 
 bool LaneKernelRuns(LaneKernel kernel) {
   if (kernel == LaneKernel::kSse2) return true;
+#if defined(QUADSMC_NO_AVX_KERNEL)
+  return false;  // built without it (QUADSMC_AVX_KERNEL=OFF)
+#else
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx");
+#endif
 }
 
 LaneKernel FastestLaneKernel() {
@@ -92,9 +96,13 @@ std::vector<RunResult> FlyInLanes(std::span<const SimulationConfig> experiments,
                      static_cast<std::ptrdiff_t>(std::min(first + lanes, experiments.size())));
     const std::size_t real = batch.size();
     while (batch.size() < static_cast<std::size_t>(lanes)) batch.push_back(batch.front());
+#if defined(QUADSMC_NO_AVX_KERNEL)
+    std::vector<RunResult> r = lanes::FlySse2(lanes, batch.data(), controller);
+#else
     std::vector<RunResult> r = kernel == LaneKernel::kAvx
                                    ? lanes::FlyAvx(lanes, batch.data(), controller)
                                    : lanes::FlySse2(lanes, batch.data(), controller);
+#endif
     for (std::size_t i = 0; i < real; ++i) out.push_back(std::move(r[i]));
   }
   return out;
