@@ -194,12 +194,11 @@ class JournalWriter {
 };
 
 void WriteOutputs(const SweepPlan& plan, const Shard& shard, const fs::path& out,
-                  const std::vector<SampleResult>& results, const SweepSummary& summary,
-                  int lanes) {
+                  const std::vector<SampleResult>& results, const SweepSummary& summary) {
   using scenario::WriteFileAtomically;
   WriteFileAtomically(out, "samples.csv", SamplesCsv(plan.layout, results));
   WriteFileAtomically(out, "summary.json", SummaryJson(summary, plan.spec));
-  WriteFileAtomically(out, kManifestName, SweepManifestJson(plan, shard, results.size(), lanes));
+  WriteFileAtomically(out, kManifestName, SweepManifestJson(plan, shard, results.size()));
 }
 
 }  // namespace
@@ -412,8 +411,7 @@ std::string JournalIdentity(const SweepPlan& plan, const Shard& shard) {
          std::to_string(plan.spec.samples) + "; shard " + shard.Text();
 }
 
-std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::uint64_t in_shard,
-                              int lanes) {
+std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::uint64_t in_shard) {
   std::string overrides = "[";
   for (std::size_t i = 0; i < plan.overrides.size(); ++i)
     overrides += (i ? ", " : "") + JsonString(plan.overrides[i]);
@@ -425,10 +423,7 @@ std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::ui
          ",\n  \"shard\": {\"index\": " + std::to_string(shard.index) +
          ", \"count\": " + std::to_string(shard.count) +
          "},\n  \"samples_in_shard\": " + std::to_string(in_shard) +
-         ",\n  \"math_layer\": " + JsonString(math::kMathLayer) + ",\n  \"lanes\": " +
-         (lanes > 0 ? "{\"count\": " + std::to_string(lanes) + ", \"kernel\": " +
-                          JsonString(std::string(LaneKernelName(FastestLaneKernel()))) + "}"
-                    : std::string("null")) +
+         ",\n  \"math_layer\": " + JsonString(math::kMathLayer) +
          ",\n  \"source\": " + JsonString(plan.source) + ",\n  \"overrides\": " + overrides +
          ",\n  \"scenario_text\": " + JsonString(plan.source_text) + "\n}\n";
 }
@@ -570,7 +565,7 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options) {
             [](const SampleResult& a, const SampleResult& b) { return a.index < b.index; });
   if (outcome.finished) {
     outcome.summary = Summarize(plan.layout, plan.spec, outcome.results, plan.base.name, plan.hash);
-    WriteOutputs(plan, shard, options.out, outcome.results, outcome.summary, lanes);
+    WriteOutputs(plan, shard, options.out, outcome.results, outcome.summary);
   }
   outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return outcome;
@@ -748,7 +743,7 @@ SweepOutcome MergeSweeps(const std::vector<fs::path>& dirs, const fs::path& out)
     throw SweepIoError("cannot create the output folder " + out.string());
   SweepOutcome outcome;
   outcome.summary = Summarize(plan->layout, plan->spec, all, plan->base.name, plan->hash);
-  WriteOutputs(*plan, Shard{}, out, all, outcome.summary, 0);
+  WriteOutputs(*plan, Shard{}, out, all, outcome.summary);
   outcome.results = std::move(all);
   outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return outcome;

@@ -1,5 +1,5 @@
 // End-to-end: the robustness sweep (shortened) through the real `quadsmc` binary gives the same
-// samples.csv and summary.json bytes for every --lanes value and thread count; a bad --lanes
+// samples.csv, summary.json and sweep.json bytes for every --lanes value and thread count; a bad --lanes
 // exits 2 and writes nothing.
 #include <gtest/gtest.h>
 
@@ -57,8 +57,8 @@ TEST_F(LanesCli, EveryLaneCountAndThreadCountWritesTheSameBytes) {
           << test::ReadBytes(tmp_ / (out + ".err"));
       EXPECT_EQ(test::ReadBytes(tmp_ / out / "samples.csv"), samples) << out;
       EXPECT_EQ(test::ReadBytes(tmp_ / out / "summary.json"), summary) << out;
-      EXPECT_NE(test::ReadBytes(tmp_ / out / "sweep.json").find("\"lanes\": {\"count\": "),
-                std::string::npos)
+      EXPECT_EQ(test::ReadBytes(tmp_ / out / "sweep.json"),
+                test::ReadBytes(tmp_ / "alone" / "sweep.json"))
           << out;
     }
 }

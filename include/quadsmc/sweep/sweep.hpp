@@ -163,10 +163,10 @@ SweepOutcome MergeSweeps(const std::vector<std::filesystem::path>& dirs,
 /// journal of another sweep is never resumed.
 std::string JournalIdentity(const SweepPlan& plan, const Shard& shard);
 
-/// sweep.json text: format, scenario name, hash, sample count, shard, the math layer, the lanes
-/// it was flown in (`lanes` > 0; 0, a merge: null), and the scenario file text.
-std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::uint64_t in_shard,
-                              int lanes);
+/// sweep.json text: format, scenario name, hash, sample count, shard, the math layer the results
+/// depend on, and the scenario file text. Not the threads or lanes a sweep was flown with: they
+/// change no result, and a merge's manifest equals a single run's byte for byte.
+std::string SweepManifestJson(const SweepPlan& plan, const Shard& shard, std::uint64_t in_shard);
 
 /// The default output folder: out/<scenario name>-sweep (a shard: .../shard-<i>-of-<N>).
 std::filesystem::path DefaultSweepDirectory(const SweepPlan& plan, const Shard& shard);
