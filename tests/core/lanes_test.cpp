@@ -3,6 +3,7 @@
 // beside lanes that complete.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -10,6 +11,12 @@
 
 #include "quadsmc/simulation/lanes.hpp"
 #include "quadsmc/simulation/simulation.hpp"
+
+// The allocation count of this program (tests/common/allocation_counter.hpp, included by
+// conformance_test.cpp, counts every operator new; the same inline variable).
+namespace quadsmc::testing {
+inline std::atomic<long> g_allocations{0};
+}  // namespace quadsmc::testing
 
 namespace quadsmc {
 namespace {
@@ -130,6 +137,22 @@ TEST(Lanes, ADivergingLaneStopsAloneAndLeavesTheOthersUntouched) {
     const std::vector<RunResult> r = FlyInLanes(experiments, csmc, 4, kernel);
     for (int i = 0; i < 4; ++i) ExpectSameResult(r[i], alone[i], "lane " + std::to_string(i));
   }
+}
+
+TEST(Lanes, TheStepLoopAllocatesNothing) {
+  // A batch three times longer makes the same allocations: none grows with the steps flown.
+  const ControllerConfig asosmc = *ControllerPreset("asosmc");
+  auto allocations = [&](double duration) {
+    const auto experiments = Experiments(4, duration, IntegratorKind::kOde3);
+    const long before = testing::g_allocations.load();
+    const std::vector<RunResult> r = FlyInLanes(experiments, asosmc, 4);
+    const long after = testing::g_allocations.load();
+    for (const RunResult& x : r) EXPECT_TRUE(x.completed()) << x.Describe();
+    return after - before;
+  };
+  const long short_flight = allocations(3.0), long_flight = allocations(9.0);
+  EXPECT_GT(short_flight, 0) << "the counter must see the batch's set-up";
+  EXPECT_EQ(long_flight, short_flight);
 }
 
 TEST(Lanes, RefusesWhatItCannotFly) {
