@@ -43,17 +43,14 @@ const sweep::SweepPlan& Plan(int which) {
   return which == 0 ? paper : robust;
 }
 
-void BM_Sweep(benchmark::State& st) {
-  const sweep::SweepPlan& plan = Plan(static_cast<int>(st.range(0)));
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("quadsmc-sweep-bench-" + std::to_string(::getpid()));
-  sweep::SweepOptions o;
-  o.threads = static_cast<unsigned>(st.range(1));
-  o.out = dir;
-  std::uint64_t flights = 0, steps_done = 0;
+/// Sweeps into a fresh folder once per iteration; counts the flights and the steps flown.
+void SweepIterations(benchmark::State& st, const sweep::SweepPlan& plan, sweep::SweepOptions o,
+                     std::uint64_t& flights, std::uint64_t& steps_done) {
+  o.out = std::filesystem::temp_directory_path() /
+          ("quadsmc-sweep-bench-" + std::to_string(::getpid()));
   for (auto _ : st) {
     st.PauseTiming();
-    std::filesystem::remove_all(dir);
+    std::filesystem::remove_all(o.out);
     st.ResumeTiming();
     const sweep::SweepOutcome r = sweep::RunSweep(plan, o);
     flights += r.ran * plan.layout.controllers.size();
@@ -62,7 +59,15 @@ void BM_Sweep(benchmark::State& st) {
         steps_done += static_cast<std::uint64_t>(run.end_time / plan.base.simulation.step + 0.5);
     benchmark::DoNotOptimize(r.summary.controllers.data());
   }
-  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(o.out);
+}
+
+void BM_Sweep(benchmark::State& st) {
+  const sweep::SweepPlan& plan = Plan(static_cast<int>(st.range(0)));
+  sweep::SweepOptions o;
+  o.threads = static_cast<unsigned>(st.range(1));
+  std::uint64_t flights = 0, steps_done = 0;
+  SweepIterations(st, plan, o, flights, steps_done);
   st.SetLabel(std::string(st.range(0) == 0 ? "paper" : "paper-robustness") + ", " +
               std::to_string(o.threads) + " thread" + (o.threads > 1 ? "s" : ""));
   st.counters["flights_per_s"] =
@@ -80,22 +85,11 @@ BENCHMARK(BM_Sweep)
 /// scalar path): the lanes' speed-up is the ratio of flights_per_s in one run.
 void BM_SweepLanes(benchmark::State& st) {
   const sweep::SweepPlan& plan = Plan(1);
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("quadsmc-sweep-lanes-bench-" + std::to_string(::getpid()));
   sweep::SweepOptions o;
   o.threads = 1;
   o.lanes = static_cast<int>(st.range(0));
-  o.out = dir;
-  std::uint64_t flights = 0;
-  for (auto _ : st) {
-    st.PauseTiming();
-    std::filesystem::remove_all(dir);
-    st.ResumeTiming();
-    const sweep::SweepOutcome r = sweep::RunSweep(plan, o);
-    flights += r.ran * plan.layout.controllers.size();
-    benchmark::DoNotOptimize(r.summary.controllers.data());
-  }
-  std::filesystem::remove_all(dir);
+  std::uint64_t flights = 0, steps_done = 0;
+  SweepIterations(st, plan, o, flights, steps_done);
   st.SetLabel("paper-robustness, 1 thread, " + std::to_string(sweep::EffectiveLanes(o.lanes)) +
               " lanes");
   st.counters["flights_per_s"] =

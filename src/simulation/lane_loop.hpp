@@ -302,12 +302,17 @@ class LaneLoop {
   LogRow row_;
 };
 
-/// FlyInLanes for one batch width on this instruction set.
-template <int N>
-std::vector<RunResult> FlyBatch(const SimulationConfig* experiments,
-                                const ControllerConfig& controller) {
-  LaneLoop<N> loop(experiments, controller);
-  return loop.Run();
+/// FlyInLanes for one batch of `lanes` (2, 4 or 8) on this instruction set.
+inline std::vector<RunResult> FlyBatch(int lanes, const SimulationConfig* experiments,
+                                       const ControllerConfig& controller) {
+  switch (lanes) {
+    case 2:
+      return LaneLoop<2>(experiments, controller).Run();
+    case 4:
+      return LaneLoop<4>(experiments, controller).Run();
+    default:
+      return LaneLoop<8>(experiments, controller).Run();
+  }
 }
 
 }  // namespace QUADSMC_SIMD_ISA

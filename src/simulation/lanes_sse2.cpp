@@ -5,14 +5,7 @@ namespace quadsmc::lanes {
 
 std::vector<RunResult> FlySse2(int lanes, const SimulationConfig* experiments,
                                const ControllerConfig& controller) {
-  switch (lanes) {
-    case 2:
-      return FlyBatch<2>(experiments, controller);
-    case 4:
-      return FlyBatch<4>(experiments, controller);
-    default:
-      return FlyBatch<8>(experiments, controller);
-  }
+  return FlyBatch(lanes, experiments, controller);
 }
 
 }  // namespace quadsmc::lanes
