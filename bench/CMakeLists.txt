@@ -16,8 +16,10 @@ if(TARGET quadsmc_cli)
   add_dependencies(quadsmc_bench quadsmc_cli)
 endif()
 quadsmc_set_warnings(quadsmc_bench)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/math_bench.cpp PROPERTIES
+                            COMPILE_OPTIONS "-Wno-psabi")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/math_bench_avx.cpp PROPERTIES
-                            COMPILE_OPTIONS "-mavx"
+                            COMPILE_OPTIONS "-mavx;-Wno-psabi"
                             COMPILE_DEFINITIONS "EIGEN_MAX_STATIC_ALIGN_BYTES=16;EIGEN_MAX_ALIGN_BYTES=16")
 
 # The Python module's benchmark (python_bench.cpp): a program of its own, since it embeds the

@@ -29,8 +29,13 @@ quadsmc_set_warnings(quadsmc)
 # results) has one layout.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/math/packed_avx.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx")
+# -Wno-psabi in both kernels: GCC notes that a batch wider than the instruction set's registers
+# is passed differently by value (unoptimised builds call the inline operators); every such
+# function is internal to one kernel's inline namespace, so no call crosses the two conventions.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/simulation/lanes_sse2.cpp
+                            PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/simulation/lanes_avx.cpp
-                            PROPERTIES COMPILE_OPTIONS "-mavx"
+                            PROPERTIES COMPILE_OPTIONS "-mavx;-Wno-psabi"
                             COMPILE_DEFINITIONS "EIGEN_MAX_STATIC_ALIGN_BYTES=16;EIGEN_MAX_ALIGN_BYTES=16")
 
 # Scenario files (TOML) and result writers: a separate library so the core stays file-free.

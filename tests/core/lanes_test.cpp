@@ -150,6 +150,9 @@ TEST(Lanes, TheStepLoopAllocatesNothing) {
     for (const RunResult& x : r) EXPECT_TRUE(x.completed()) << x.Describe();
     return after - before;
   };
+  // Warm: the FFT plans and buffers of both flights' window lengths are made once per process.
+  allocations(3.0);
+  allocations(9.0);
   const long short_flight = allocations(3.0), long_flight = allocations(9.0);
   EXPECT_GT(short_flight, 0) << "the counter must see the batch's set-up";
   EXPECT_EQ(long_flight, short_flight);
