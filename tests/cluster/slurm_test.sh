@@ -48,9 +48,11 @@ skip() {
   say "SKIP: $*"
   exit 0
 }
+# The message comes before the logs and again after them: CI shows only the end of the output.
 fail() {
   echo "slurm_test: FAIL: $*" >&2
   dump_logs >&2
+  echo "slurm_test: FAIL: $*" >&2
   exit 1
 }
 
@@ -176,8 +178,9 @@ field() { scontrol show job "$1" -o 2>/dev/null | grep -o "$2=[^ ]*" | head -n 1
 wait_for() {
   local job=$1 want=${2:-COMPLETED} deadline=$((SECONDS + WAIT_S)) s
   while ((SECONDS < deadline)); do
-    s=$(states "${job}")
-    case " ${s} " in *" PENDING "* | *" RUNNING "* | *" CONFIGURING "* | *" COMPLETING "* | "  ") ;;
+    s=$(states "${job}") || s=""
+    case " ${s} " in *" PENDING "* | *" RUNNING "* | *" CONFIGURING "* | *" COMPLETING "* | \
+                     *" REQUEUED "* | *" REQUEUE_FED "* | *" RESIZING "* | *" SIGNALING "* | "  ") ;;
       *) [ "${s}" = "${want}" ] && return 0
          fail "job ${job} ended ${s}, expected ${want} (reason: $(field "${job}" Reason))" ;;
     esac
@@ -187,6 +190,34 @@ wait_for() {
     sleep 0.5
   done
   fail "job ${job} still '$(states "${job}")' after ${WAIT_S} s"
+}
+
+# Requeues job $1 midway (scontrol requeue, as a pre-emption does) and waits until it runs again
+# or has ended. Slurm holds a requeued job about two minutes before it may start again:
+# StartTime=now, applied while it is pending with reason BeginTime, lifts the hold, so the test
+# does not wait for it. Between the requeue and the restart the job passes through COMPLETING,
+# REQUEUED and PENDING in an order that depends on the daemons' timing; the states seen are kept
+# for the failure's message.
+requeue_and_restart() {
+  local job=$1 deadline=$((SECONDS + WAIT_S)) s reason seen=""
+  scontrol requeue "${job}" || fail "scontrol requeue ${job} failed (state $(states "${job}"))"
+  while ((SECONDS < deadline)); do
+    s=$(states "${job}") || s="?"
+    reason=$(field "${job}" Reason) || reason="?"
+    [ "${seen##* }" = "${s}/${reason}" ] || seen="${seen} ${s}/${reason}"
+    case "${s}" in
+      RUNNING | COMPLETED)
+        [ "$(field "${job}" Restarts)" = 1 ] && return 0 ;;
+      PENDING)
+        [ "${reason}" = BeginTime ] && { scontrol update jobid="${job}" StartTime=now 2>/dev/null || true; } ;;
+      REQUEUE_HOLD)
+        scontrol release "${job}" 2>/dev/null || true ;;
+      COMPLETING | REQUEUED | REQUEUE_FED | CONFIGURING | SIGNALING | "") ;;
+      *) fail "job ${job}, requeued, ended ${s} (reason ${reason}); states seen:${seen}" ;;
+    esac
+    sleep 0.1
+  done
+  fail "job ${job}, requeued, did not run again in ${WAIT_S} s; states seen:${seen}"
 }
 
 # Submits the sweep into folder $1 through the job writer; sets ARRAY and MERGE.
@@ -248,19 +279,10 @@ for _ in $(seq 100); do [ "$(states "${task}")" = CANCELLED ] && break; sleep 0.
 rows=$(($(wc -l <"${journal}") - 2))
 say "2: cancelled task ${task} midway, ${rows} samples in its journal"
 
-# Requeued midway (the task's --requeue): Slurm holds a requeued job about two minutes before
-# it may start again; StartTime=now, applied once it is pending again (and repeated while its
-# reason is still BeginTime), lifts the hold, so the test does not wait for it.
+# Requeued midway (the task's --requeue).
 midway "${REQUEUED_TASK}"
-scontrol requeue "${ARRAY}_${REQUEUED_TASK}"
-for _ in $(seq 100); do   # once the requeued job is pending again, held by its begin time
-  if [ "$(states "${ARRAY}_${REQUEUED_TASK}")" = PENDING ]; then
-    scontrol update jobid="${ARRAY}_${REQUEUED_TASK}" StartTime=now 2>/dev/null || true
-    [ "$(field "${ARRAY}_${REQUEUED_TASK}" Reason)" != BeginTime ] && break
-  fi
-  sleep 0.2
-done
-say "2: requeued task ${ARRAY}_${REQUEUED_TASK} midway"
+requeue_and_restart "${ARRAY}_${REQUEUED_TASK}"
+say "2: requeued task ${ARRAY}_${REQUEUED_TASK} midway; it runs again"
 
 # The merge, run by hand now, names the unfinished shard and writes nothing.
 set +e
@@ -333,17 +355,9 @@ until [ "$(states "${TUNE_JOB}")" = RUNNING ] && [ -f "${history}" ] &&
   [ "$(states "${TUNE_JOB}")" = COMPLETED ] && fail "tune job ${TUNE_JOB} finished before it could be requeued midway"
   sleep 0.1
 done
-scontrol requeue "${TUNE_JOB}" || fail "scontrol requeue ${TUNE_JOB} failed (state $(states "${TUNE_JOB}"))"
 rows=$(($(wc -l <"${history}") - 1))
-for _ in $(seq 100); do   # lift the requeued job's begin-time hold, as for the array task above
-  if [ "$(states "${TUNE_JOB}")" = PENDING ]; then
-    scontrol update jobid="${TUNE_JOB}" StartTime=now 2>/dev/null || true
-    [ "$(field "${TUNE_JOB}" Reason)" != BeginTime ] && break
-  fi
-  sleep 0.2
-done
-[ ! -f "${TJ}/tune/tune.json" ] || fail "tune job ${TUNE_JOB} finished before its requeue took effect"
-say "3: requeued tune job ${TUNE_JOB} midway, ${rows} rows in SOSMC's history"
+requeue_and_restart "${TUNE_JOB}"
+say "3: requeued tune job ${TUNE_JOB} midway, ${rows} rows in SOSMC's history; it runs again"
 wait_for "${TUNE_JOB}"
 [ "$(field "${TUNE_JOB}" Restarts)" = 1 ] || fail "tune job ${TUNE_JOB} was not restarted once"
 grep -Eq "sosmc \(.*evaluations \([1-9][0-9]* resumed\)" "${TJ}/logs/tune.out" ||
