@@ -30,7 +30,8 @@ option(QUADSMC_BUILD_PYTHON "Build the quadsmc Python module" ${quadsmc_python_d
 include(cmake/QuadsmcWarnings.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-# FFTW 3 (Debian libfftw3-dev) for the metrics' spectral share; found through its pkg-config file.
+# FFTW 3 (Debian libfftw3-dev): the tests' reference FFT for the spectral share, whose own FFT
+# (src/metrics/power_spectrum_kernel.hpp) gives the same bits on every CPU; pkg-config file.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 # SLEEF (Debian libsleef-dev) is the elementary-function layer of the simulation and metrics

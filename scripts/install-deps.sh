@@ -5,8 +5,8 @@ set -euo pipefail
 
 packages=(
   build-essential cmake git pkg-config
-  libeigen3-dev libfftw3-dev libsleef-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev  # library, CLI
-  libgtest-dev libgmock-dev libbenchmark-dev                          # tests and benchmarks
+  libeigen3-dev libsleef-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev  # library, CLI
+  libgtest-dev libgmock-dev libbenchmark-dev libfftw3-dev             # tests and benchmarks
   python3 python3-matplotlib python3-numpy                            # figures and the report
   clang libclang-rt-14-dev                                            # the libFuzzer target
   libpagmo-dev libnlopt-cxx-dev                                       # quadsmc tune's optimisers

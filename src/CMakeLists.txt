@@ -19,7 +19,7 @@ endif()
 add_library(quadsmc::quadsmc ALIAS quadsmc)
 target_include_directories(quadsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                           $<INSTALL_INTERFACE:include>)
-target_link_libraries(quadsmc PUBLIC Eigen3::Eigen PkgConfig::SLEEF PRIVATE PkgConfig::FFTW3)
+target_link_libraries(quadsmc PUBLIC Eigen3::Eigen PkgConfig::SLEEF)
 target_compile_features(quadsmc PUBLIC cxx_std_20)
 set_target_properties(quadsmc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 quadsmc_set_warnings(quadsmc)
@@ -27,8 +27,12 @@ quadsmc_set_warnings(quadsmc)
 # for every file), run only where the CPU has AVX (LaneKernelRuns). Eigen's alignment stays the
 # baseline's 16 bytes, so every type the kernel shares with the rest of the library (configs,
 # results) has one layout.
+# The AVX halves of math/packed.cpp and metrics/spectrum.cpp include no inline function the rest
+# of the library shares, so they are safe in every build and run only where the CPU has AVX.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/math/packed_avx.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx")
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/metrics/spectrum_avx.cpp
+                            PROPERTIES COMPILE_OPTIONS "-mavx;-Wno-psabi")
 # -Wno-psabi in both kernels: GCC notes that a batch wider than the instruction set's registers
 # is passed differently by value (unoptimised builds call the inline operators); every such
 # function is internal to one kernel's inline namespace, so no call crosses the two conventions.

@@ -119,17 +119,16 @@ Metrics MetricsAccumulator::Finish() const {
       for (int i = 0; i < 4; ++i)
         m.inputs[i].total_variation_rate = span > 0 ? m.inputs[i].total_variation_rate / span : 0.0;
       if (m.samples >= 4) {
-        // The four means in one pass (four independent sums, each in sample order: the same
-        // values as HighFrequencyPowerShare's, in a quarter of the latency).
+        // The four means in one pass (four independent sums, each in sample order), then the
+        // four spectra in one: the same values as HighFrequencyPowerShare's of each input.
         const std::array<double, 4>* u = inputs_.data() + w.begin;
         std::array<double, 4> mean{};
         for (std::size_t k = 0; k < m.samples; ++k)
           for (int i = 0; i < 4; ++i) mean[i] += u[k][i];
-        for (int i = 0; i < 4; ++i) {
-          mean[i] /= static_cast<double>(m.samples);
-          m.inputs[i].hf_power_share = spectrum::ShareWithMean(u->data() + i, m.samples, 4, mean[i],
-                                                               dt_, config_.hf_cutoff_hz);
-        }
+        for (int i = 0; i < 4; ++i) mean[i] /= static_cast<double>(m.samples);
+        const std::array<double, 4> share =
+            spectrum::SharesOfFour(u->data(), m.samples, mean, dt_, config_.hf_cutoff_hz);
+        for (int i = 0; i < 4; ++i) m.inputs[i].hf_power_share = share[i];
       }
     }
     out.windows.push_back(m);

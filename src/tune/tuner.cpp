@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "quadsmc/simulation/lanes.hpp"
 #include "quadsmc/simulation/registry.hpp"
 #include "quadsmc/simulation/simulation.hpp"
 #include "quadsmc/stability/stability_analysis.hpp"
@@ -160,11 +161,7 @@ double Aggregate(const TuneSpec& spec, std::vector<double> costs) {
   }
 }
 
-sweep::RunOutcome Fly(const TunePlan& plan, const scenario::Scenario& s,
-                      std::string_view controller) {
-  SimulationConfig sim = s.simulation;
-  sim.keep_log = false;  // metrics online, no log
-  const RunResult run = Simulate(sim, FindController(s, controller));
+sweep::RunOutcome OutcomeOf(const TunePlan& plan, const RunResult& run) {
   sweep::RunOutcome o;
   o.status = run.status;
   o.reason = run.reason;
@@ -172,6 +169,50 @@ sweep::RunOutcome Fly(const TunePlan& plan, const scenario::Scenario& s,
   o.metrics.assign(plan.metrics.names.size(), std::numeric_limits<double>::quiet_NaN());
   if (run.completed()) plan.metrics.Extract(run.metrics, o.metrics.data());
   return o;
+}
+
+sweep::RunOutcome Fly(const TunePlan& plan, const scenario::Scenario& s,
+                      std::string_view controller) {
+  SimulationConfig sim = s.simulation;
+  sim.keep_log = false;  // metrics online, no log
+  return OutcomeOf(plan, Simulate(sim, FindController(s, controller)));
+}
+
+/// Whether the [sweep] draws can change a controller: then two samples may differ in more than
+/// the plant and the disturbance, and each flies alone.
+bool SweepDrawsAController(const TunePlan& plan) {
+  if (!plan.sweep) return false;
+  auto touches = [](const std::string& key) { return key.rfind("controllers", 0) == 0; };
+  for (const sweep::ParameterSpec& p : plan.sweep->parameters)
+    if (touches(p.key)) return true;
+  for (const sweep::GridAxis& g : plan.sweep->grid)
+    if (touches(g.key)) return true;
+  return false;
+}
+
+/// The flights of one candidate's samples (`scenarios`), in order: in SIMD lanes when every one
+/// may share a batch with the first (the same results as alone, bit for bit), else alone.
+std::vector<sweep::RunOutcome> FlySamples(const TunePlan& plan,
+                                          const std::vector<scenario::Scenario>& scenarios,
+                                          std::string_view controller, int lanes,
+                                          bool controllers_shared) {
+  std::vector<sweep::RunOutcome> out;
+  const SimulationConfig& first = scenarios.front().simulation;
+  const AnyControllerConfig& c = FindController(scenarios.front(), controller);
+  bool together = lanes > 1 && scenarios.size() > 1 && controllers_shared &&
+                  LaneIneligibility(first, c).empty();
+  for (std::size_t i = 1; together && i < scenarios.size(); ++i)
+    together = LaneIneligibility(scenarios[i].simulation, c).empty() &&
+               LaneMismatch(first, scenarios[i].simulation).empty();
+  if (!together) {
+    for (const scenario::Scenario& s : scenarios) out.push_back(Fly(plan, s, controller));
+    return out;
+  }
+  std::vector<SimulationConfig> sims;
+  for (const scenario::Scenario& s : scenarios) sims.push_back(s.simulation);
+  for (const RunResult& r : FlyInLanes(sims, std::get<ControllerConfig>(c), lanes))
+    out.push_back(OutcomeOf(plan, r));
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -334,7 +375,8 @@ class Ledger {
     if (*stop_budget_ != 0 && n >= *stop_budget_) n = *stop_budget_;
     const auto start = std::chrono::steady_clock::now();
     std::vector<std::vector<double>> batch(fresh.begin(), fresh.begin() + static_cast<std::ptrdiff_t>(n));
-    std::vector<Evaluation> done = EvaluateCandidates(plan_, t_.controller, batch, threads_);
+    std::vector<Evaluation> done =
+        EvaluateCandidates(plan_, t_.controller, batch, threads_, options_.lanes);
     elapsed_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (std::size_t i = 0; i < n; ++i) {
       // A repeat inside the batch was reserved twice: record it once.
@@ -565,8 +607,9 @@ std::vector<double> StartPoint(const std::vector<GainSpec>& gains) {
 
 std::vector<Evaluation> EvaluateCandidates(const TunePlan& plan, std::string_view controller,
                                            const std::vector<std::vector<double>>& candidates,
-                                           unsigned threads) {
+                                           unsigned threads, int lanes) {
   const std::vector<GainSpec> specs = plan.spec.GainsOf(controller);
+  const int lane_count = lanes == 0 ? AutoLanes() : lanes;
   const std::uint64_t samples = std::max<std::uint64_t>(1, plan.spec.samples);
   std::vector<Evaluation> out(candidates.size());
   // First the checks that need no flight: the scenario's validation and the constraints.
@@ -592,17 +635,30 @@ std::vector<Evaluation> EvaluateCandidates(const TunePlan& plan, std::string_vie
       fly[c] = 0;
     }
   });
-  // Then every (candidate, sample) flight as one flat job list.
+  // Then every (candidate, sample) flight as one flat job list, in chunks of up to one lane
+  // batch of a candidate's consecutive samples.
   std::vector<std::pair<std::size_t, std::uint64_t>> jobs;
+  std::vector<std::size_t> chunk_starts;
+  const std::uint64_t chunk = lane_count > 1 ? static_cast<std::uint64_t>(lane_count) : 1;
   for (std::size_t c = 0; c < candidates.size(); ++c)
     if (fly[c])
-      for (std::uint64_t k = 0; k < samples; ++k) jobs.emplace_back(c, k);
+      for (std::uint64_t k = 0; k < samples; ++k) {
+        if (k % chunk == 0) chunk_starts.push_back(jobs.size());
+        jobs.emplace_back(c, k);
+      }
+  chunk_starts.push_back(jobs.size());
+  const bool controllers_shared = !SweepDrawsAController(plan);
   std::vector<sweep::RunOutcome> runs(jobs.size());
   std::vector<double> durations(jobs.size());
-  ParallelFor(jobs.size(), threads, [&](std::size_t j) {
-    const scenario::Scenario s = CandidateScenario(plan, specs, out[jobs[j].first].gains, jobs[j].second);
-    runs[j] = Fly(plan, s, controller);
-    durations[j] = s.simulation.duration;
+  ParallelFor(chunk_starts.size() - 1, threads, [&](std::size_t b) {
+    std::vector<scenario::Scenario> scenarios;
+    for (std::size_t j = chunk_starts[b]; j < chunk_starts[b + 1]; ++j) {
+      scenarios.push_back(CandidateScenario(plan, specs, out[jobs[j].first].gains, jobs[j].second));
+      durations[j] = scenarios.back().simulation.duration;
+    }
+    std::vector<sweep::RunOutcome> flown =
+        FlySamples(plan, scenarios, controller, lane_count, controllers_shared);
+    for (std::size_t i = 0; i < flown.size(); ++i) runs[chunk_starts[b] + i] = std::move(flown[i]);
   });
   for (std::size_t j = 0; j < jobs.size();) {
     Evaluation& e = out[jobs[j].first];

@@ -1,9 +1,9 @@
 # The optimised core against golden values of the core before it (checksums of runs and of the
 # model, controller and disturbance evaluator on fixed inputs), and the spectral share's FFT
-# against kissfft and a direct DFT.
+# against FFTW, kissfft and a direct DFT.
 file(GLOB perf_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(quadsmc_perf_tests ${perf_test_sources})
-target_link_libraries(quadsmc_perf_tests PRIVATE quadsmc GTest::gtest GTest::gtest_main)
+target_link_libraries(quadsmc_perf_tests PRIVATE quadsmc PkgConfig::FFTW3 GTest::gtest GTest::gtest_main)
 quadsmc_set_warnings(quadsmc_perf_tests)
 gtest_discover_tests(quadsmc_perf_tests DISCOVERY_TIMEOUT 60)
 

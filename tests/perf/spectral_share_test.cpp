@@ -1,9 +1,12 @@
-// The spectral share (FFTW's real FFT) against Eigen's kissfft (the FFT of the pre-optimisation
-// core, kept below as a second, independent FFT) and against a direct O(n^2) DFT in long double.
-// Same definition (zero padding to a power of two, one-sided bins 1..N/2, bin k above the cutoff
-// when k / (N h) > cutoff), so the shares agree to rounding.
+// The spectral share (its own real FFT, src/metrics/power_spectrum_kernel.hpp) against FFTW,
+// against Eigen's kissfft (the FFT of the pre-optimisation core) and against a direct O(n^2) DFT
+// in long double: three independent transforms. Same definition (zero padding to a power of two,
+// one-sided bins 1..N/2, bin k above the cutoff when k / (N h) > cutoff), so the shares agree to
+// rounding. The four-signal passes (AVX, SSE2 pairs) must equal each signal alone bit for bit.
+#include <fftw3.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <random>
@@ -11,8 +14,10 @@
 #include <unsupported/Eigen/FFT>
 #include <vector>
 
+#include "../../src/metrics/spectrum.hpp"
 #include "quadsmc/common/types.hpp"
 #include "quadsmc/metrics/metrics.hpp"
+#include "quadsmc/simulation/lanes.hpp"
 
 namespace quadsmc {
 namespace {
@@ -41,6 +46,33 @@ double KissShare(const double* x, std::size_t n, double sample_period, double cu
     total += power;
     if (static_cast<double>(k) * df > cutoff_hz) high += power;
   }
+  return total > 0.0 ? high / total : 0.0;
+}
+
+/// The same definition computed with FFTW's real-input FFT (its SIMD codelets allowed: a
+/// reference, not the bits of any CPU in particular).
+double FftwShare(const std::vector<double>& x, double sample_period, double cutoff_hz) {
+  const std::size_t n = x.size();
+  std::size_t padded = 1;
+  while (padded < n) padded <<= 1;
+  double* in = fftw_alloc_real(padded);
+  fftw_complex* out = fftw_alloc_complex(padded / 2 + 1);
+  const fftw_plan plan = fftw_plan_dft_r2c_1d(static_cast<int>(padded), in, out, FFTW_ESTIMATE);
+  double mean = 0.0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(n);
+  for (std::size_t k = 0; k < padded; ++k) in[k] = k < n ? x[k] - mean : 0.0;
+  fftw_execute(plan);
+  double total = 0.0, high = 0.0;
+  const double df = 1.0 / (static_cast<double>(padded) * sample_period);
+  for (std::size_t k = 1; k <= padded / 2; ++k) {
+    const double power = out[k][0] * out[k][0] + out[k][1] * out[k][1];
+    total += power;
+    if (static_cast<double>(k) * df > cutoff_hz) high += power;
+  }
+  fftw_destroy_plan(plan);
+  fftw_free(in);
+  fftw_free(out);
   return total > 0.0 ? high / total : 0.0;
 }
 
@@ -93,7 +125,7 @@ std::vector<double> Signal(std::size_t n, double h, std::mt19937_64& rng, int ki
   return x;
 }
 
-TEST(SpectralShare, AgreesWithKissfftOverLengthsAndSignals) {
+TEST(SpectralShare, AgreesWithKissfftAndFftwOverLengthsAndSignals) {
   std::mt19937_64 rng(77);
   const double h = 0.005;
   for (std::size_t n :
@@ -105,13 +137,15 @@ TEST(SpectralShare, AgreesWithKissfftOverLengthsAndSignals) {
         const double kiss = KissShare(x.data(), n, h, cutoff);
         EXPECT_NEAR(fast, kiss, kTolerance)
             << "n " << n << " kind " << kind << " cutoff " << cutoff;
+        EXPECT_NEAR(fast, FftwShare(x, h, cutoff), kTolerance)
+            << "n " << n << " kind " << kind << " cutoff " << cutoff;
       }
     }
   }
 }
 
-TEST(SpectralShare, LongWindowBeyondThePlanCacheAgreesWithKissfft) {
-  // N = 2^21: the plan is built for the call and the work arrays are released after it.
+TEST(SpectralShare, LongWindowBeyondTheTableCacheAgreesWithKissfft) {
+  // N = 2^21: the tables and the work array are made for the call and released after it.
   std::mt19937_64 rng(81);
   const std::size_t n = 1'100'000;
   const std::vector<double> x = Signal(n, 0.001, rng, 0);
@@ -142,6 +176,36 @@ TEST(SpectralShare, StridedInputReadsEveryStrideTh) {
             HighFrequencyPowerShare(x.data(), x.size(), 1, 0.005, 10.0));
 }
 
+TEST(SpectralShare, FourSignalsAtOnceEqualEachAloneBitForBit) {
+  // The metrics transform their four inputs in one pass (four AVX lanes or two SSE2 pairs); each
+  // share must be the one of that input alone, on every length (odd and even stage counts, the
+  // blocked and the whole-array stages) and for both passes.
+  std::mt19937_64 rng(82);
+  for (std::size_t n : {4, 5, 8, 9, 33, 100, 1000, 4097, 6000, 6001, 12001, 70000}) {
+    std::vector<double> x(4 * n);
+    std::array<double, 4> mean{};
+    for (int i = 0; i < 4; ++i) {
+      const std::vector<double> signal = Signal(n, 0.005, rng, i);
+      for (std::size_t k = 0; k < n; ++k) x[4 * k + static_cast<std::size_t>(i)] = signal[k];
+      for (std::size_t k = 0; k < n; ++k) mean[static_cast<std::size_t>(i)] += signal[k];
+      mean[static_cast<std::size_t>(i)] /= static_cast<double>(n);
+    }
+    for (double cutoff : {10.0, 49.0}) {
+      const std::array<double, 4> fastest = spectrum::SharesOfFour(x.data(), n, mean, 0.005, cutoff);
+      const std::array<double, 4> pairs = spectrum::SharesOfFour(
+          x.data(), n, mean, 0.005, cutoff, spectrum::FourSignalPass::kSse2Pairs);
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double alone =
+            spectrum::ShareWithMean(x.data() + i, n, 4, mean[i], 0.005, cutoff);
+        EXPECT_EQ(fastest[i], alone) << "n " << n << " signal " << i << " cutoff " << cutoff;
+        EXPECT_EQ(pairs[i], alone) << "n " << n << " signal " << i << " cutoff " << cutoff;
+      }
+    }
+  }
+  // Which pass "fastest" was: the AVX one only where the CPU runs AVX.
+  if (!LaneKernelRuns(LaneKernel::kAvx)) GTEST_LOG_(INFO) << "no AVX here: both passes are SSE2";
+}
+
 TEST(SpectralShare, ConstantSignalHasNoAcPower) {
   // 0.625 * 1024 sums exactly, so the mean removal leaves exact zeros. (A constant whose mean is
   // not exact leaves rounding noise, whose share is the ratio of two noises in either FFT.)
@@ -168,9 +232,9 @@ namespace quadsmc {
 namespace {
 
 TEST(SpectralShare, ConcurrentThreadsGetTheSameBitsAsOneThread) {
-  // The sweep computes shares on every thread at once: FFTW's planner is shared (plans cached per
+  // The sweep computes shares on every thread at once: the twiddle tables are shared (made per
   // length under a lock), the work arrays are per thread. Lengths are interleaved so threads make
-  // plans concurrently; each share must equal, bit for bit, the one computed alone.
+  // tables concurrently; each share must equal, bit for bit, the one computed alone.
   std::mt19937_64 rng(80);
   std::normal_distribution<double> noise(0.0, 1.0);
   const std::vector<std::size_t> lengths = {4, 8, 17, 64, 1000, 6001, 12001, 40000, 300, 5};

@@ -7,11 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include "../sweep/test_helpers.hpp"
 #include "tune_test_text.hpp"
+#include "quadsmc/simulation/lanes.hpp"
 #include "quadsmc/simulation/registry.hpp"
 #include "quadsmc/stability/stability_analysis.hpp"
 
@@ -189,6 +191,46 @@ TEST(Tuner, TheRobustStatisticsAreOrderedAsTheyMustBe) {
   EXPECT_GE(cost["cvar"], cost["quantile"]);
   EXPECT_GE(cost["cvar"], cost["mean"]);
   EXPECT_GT(cost["mean"], 0.0);
+}
+
+TEST(Tuner, ACandidatesSamplesInLanesGiveTheSameEvaluationsBitForBit) {
+  // Six samples of the robustness sweep per candidate: batches of 2 and 4 lanes, a last batch
+  // that is not full, against each flight alone.
+  const std::string text =
+      ReadBytes(std::filesystem::path(QUADSMC_SOURCE_DIR) / "scenarios/paper-robustness.toml") +
+      test::TuneTable("samples = 6\n");
+  const TunePlan plan = PlanTune(text, "robust.toml", {"simulation.duration=32.0"});
+  const std::vector<std::vector<double>> candidates = {{0.4, 0.4}, {1.5, 0.2}, {8.0, 8.0}};
+  // The samples may share lanes (else this test would compare flights alone with themselves).
+  ASSERT_TRUE(plan.sweep.has_value());
+  std::vector<scenario::Scenario> samples;
+  for (std::uint64_t k = 0; k < 2; ++k) {
+    toml::table t = plan.effective;
+    for (const sweep::Assignment& a : sweep::DrawSample(*plan.sweep, k))
+      scenario::ApplyOverride(t, a.key, a.toml_text);
+    samples.push_back(scenario::ScenarioFromTable(t, "robust.toml"));
+  }
+  EXPECT_EQ(LaneIneligibility(samples[0].simulation, samples[0].controllers[1]), "");
+  EXPECT_EQ(LaneMismatch(samples[0].simulation, samples[1].simulation), "");
+  EXPECT_NE(samples[0].simulation.plant, samples[1].simulation.plant) << "a perturbed plant each";
+  const std::vector<Evaluation> alone = EvaluateCandidates(plan, "sosmc", candidates, 2, 1);
+  ASSERT_EQ(alone.size(), candidates.size());
+  // Some of a candidate's flights diverge (a masked lane) and some complete (metrics in lanes).
+  for (const Evaluation& e : alone) {
+    EXPECT_GT(e.diverged, 0u);
+    EXPECT_LT(e.diverged, 6u);
+  }
+  for (int lanes : {2, 4, 0}) {
+    const std::vector<Evaluation> batched = EvaluateCandidates(plan, "sosmc", candidates, 1, lanes);
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      EXPECT_EQ(std::memcmp(&batched[c].cost, &alone[c].cost, sizeof(double)), 0)
+          << "lanes " << lanes << " candidate " << c << ": " << batched[c].cost << " vs "
+          << alone[c].cost;
+      EXPECT_EQ(batched[c].status, alone[c].status);
+      EXPECT_EQ(batched[c].diverged, alone[c].diverged);
+      EXPECT_EQ(batched[c].reason, alone[c].reason);
+    }
+  }
 }
 
 TEST(Tuner, ConstraintsRejectWhatTheStabilityAnalysisRejects) {

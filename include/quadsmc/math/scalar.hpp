@@ -28,7 +28,7 @@ namespace quadsmc::math {
 #define QUADSMC_STR(x) QUADSMC_STR2(x)
 inline constexpr const char* kMathLayer =
     "SLEEF " QUADSMC_STR(SLEEF_VERSION_MAJOR) "." QUADSMC_STR(SLEEF_VERSION_MINOR) "." QUADSMC_STR(
-        SLEEF_VERSION_PATCHLEVEL) " cinz (no FMA), -ffp-contract=off, FFTW without SIMD codelets";
+        SLEEF_VERSION_PATCHLEVEL) " cinz (no FMA), -ffp-contract=off, quadsmc's radix-2 FFT";
 #undef QUADSMC_STR
 #undef QUADSMC_STR2
 

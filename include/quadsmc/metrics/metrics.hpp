@@ -136,9 +136,9 @@ Metrics ComputeMetrics(const std::vector<LogRow>& log, const std::vector<MetricW
 /// Share of the AC power of x (mean removed) at frequencies above cutoff_hz, from its DFT.
 /// The n samples (stride apart) are zero-padded to the next power of two N; the power of bin k is
 /// |X_k|^2 for k = 1..N/2 (one-sided, the mean's bin 0 left out) and bin k is above the cutoff when
-/// k / (N h) > cutoff_hz. The DFT is FFTW's real-input FFT (planned with FFTW_ESTIMATE: the same
-/// algorithm for a length in every run on a machine); it agrees with a direct long-double DFT and
-/// with the kissfft of the first version to ~1e-14 (docs/performance.md).
+/// k / (N h) > cutoff_hz. The DFT is the library's own real-input FFT (radix 2, the same bits on
+/// every CPU and however many signals it transforms at once); it agrees with FFTW, a direct
+/// long-double DFT and the kissfft of the first version to ~1e-14 (docs/performance.md).
 double HighFrequencyPowerShare(const double* x, std::size_t n, std::size_t stride,
                                double sample_period, double cutoff_hz);
 

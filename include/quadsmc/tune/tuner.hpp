@@ -83,11 +83,13 @@ struct Evaluation {
 double FlightCost(const TunePlan& plan, const sweep::RunOutcome& run, double duration);
 
 /// Evaluates candidate gain sets of one controller (values in [[tune.gain]] order) with
-/// `threads` threads (0: every core). Pure: the same gains give the same Evaluation, whatever
-/// the thread count. `index` is left 0.
+/// `threads` threads (0: every core). A candidate's Monte Carlo samples (tune.samples > 1) fly
+/// `lanes` at a time in SIMD lanes where they may (FlyInLanes; 0: the widest this CPU runs, 1:
+/// each alone). Pure: the same gains give the same Evaluation, bit for bit, whatever the
+/// thread and lane counts. `index` is left 0.
 std::vector<Evaluation> EvaluateCandidates(const TunePlan& plan, std::string_view controller,
                                            const std::vector<std::vector<double>>& candidates,
-                                           unsigned threads);
+                                           unsigned threads, int lanes = 0);
 
 /// The tuned controller's gain values for a point of the unit cube; the start point maps to the
 /// scenario's values exactly.
@@ -108,6 +110,8 @@ struct TuneProgress {
 
 struct TuneOptions {
   std::optional<unsigned> threads;  ///< overrides tune.threads
+  /// A candidate's samples per batch of SIMD lanes (EvaluateCandidates): 0 auto, 1, 2, 4 or 8.
+  int lanes = 0;
   std::filesystem::path out;        ///< output folder (created)
   std::function<void(const TuneProgress&)> on_progress;  ///< after every batch
   /// Test hook: stop after this many new evaluations in all (0: no limit), leaving the history
