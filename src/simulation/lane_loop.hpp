@@ -225,13 +225,30 @@ class LaneLoop {
       first_stage = true;
       ExplicitRkStep<Tableau>(f, static_cast<double>(k) * h, h, x_, ws);
       const double t = static_cast<double>(k + 1) * h;
-      if (MaybeDiverged())
+      if (running < N) ParkStoppedLanes();
+      if (MaybeDiverged()) {
         for (int l = 0; l < N; ++l)
           if (active_[l] && Diverged(l, t)) --running;
+        if (running > 0 && running < N) ParkStoppedLanes();
+      }
       ++k;
       m_ = Measure(x_);
       major_step(t);
     }
+  }
+
+  // Gives every stopped lane the state of a running one. A stopped lane still computes (its
+  // results are no longer read), and left alone its state grows without bound: every elementary
+  // function then takes its slow path for huge or non-finite arguments (SLEEF's vector sine
+  // reduces |x| > 15 by a longer method, for all lanes when one needs it), and the vector test
+  // below fires every step. Lanes never mix, so the running lanes' bits do not change.
+  void ParkStoppedLanes() {
+    int live = 0;
+    while (live < N && !active_[live]) ++live;
+    if (live == N) return;
+    for (int l = 0; l < N; ++l)
+      if (!active_[l])
+        for (int i = 0; i < kStateSize; ++i) x_[i].set(l, x_[i][live]);
   }
 
   // Whether any lane's state may be beyond its limits (non-finite, a tilt or a position beyond
