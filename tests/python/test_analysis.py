@@ -54,7 +54,9 @@ def test_ctrl_c_interrupts_a_sweep_and_the_journal_resumes_it(tmp_path):
     many = dict(SWEEP_SET, **{"sweep.samples": 100000})
     s = quadsmc.Scenario.load(str(ROBUSTNESS)).update(many)
     out = tmp_path / "sweep"
-    timer = threading.Timer(0.5, lambda: signal.pthread_kill(threading.main_thread().ident,
+    # 1.5 s: time for a worker's first batch (a lane batch of samples per controller) even on a
+    # loaded machine, so that the journal holds samples when the interrupt comes.
+    timer = threading.Timer(1.5, lambda: signal.pthread_kill(threading.main_thread().ident,
                                                               signal.SIGINT))
     timer.start()
     t0 = time.monotonic()
