@@ -35,6 +35,7 @@ endif()
 configure_file(build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.hpp @ONLY)
 
 set(quadsmc_cli_sources main.cpp run_command.cpp output_writers.cpp metrics_json.cpp equations.cpp
+    lanes_option.cpp
     plot_step.cpp list_command.cpp ${quadsmc_git_source})
 set(QUADSMC_HAVE_STABILITY 0)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability_command.cpp AND TARGET quadsmc)

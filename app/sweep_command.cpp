@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "lanes_option.hpp"
 #include "output_writers.hpp"
 #include "plot_step.hpp"
 #include "quadsmc/common/validation.hpp"
@@ -39,18 +40,6 @@ std::string DropText(const std::filesystem::path& journal, const sweep::JournalD
 
 }  // namespace
 
-namespace {
-
-/// --lanes: "auto" is 0 (SweepOptions::lanes).
-int ParseLanes(const std::string& text) {
-  if (text == "auto") return 0;
-  for (int n : {1, 2, 4, 8})
-    if (text == std::to_string(n)) return n;
-  throw sweep::SweepUsageError("--lanes " + text + ": expected auto, 1, 2, 4 or 8");
-}
-
-}  // namespace
-
 CLI::App* AddSweepCommand(CLI::App& app, SweepCommandOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "sweep",
@@ -60,10 +49,7 @@ CLI::App* AddSweepCommand(CLI::App& app, SweepCommandOptions& o) {
       ->required();
   cmd->add_option("-t,--threads", o.threads, "worker threads (default: every core)")
       ->check(CLI::Range(1u, 4096u));
-  cmd->add_option("--lanes", o.lanes,
-                  "flights a batch of SIMD lanes holds: auto (the widest this CPU runs), 1 (each "
-                  "flight alone), 2, 4 or 8; the outputs are the same bytes for every value")
-      ->default_str("auto");
+  AddLanesOption(*cmd, o.lanes, "flights");
   cmd->add_option("--shard", o.shard, "run the i-th of N slices: samples k with k % N == i")
       ->default_str("0/1");
   cmd->add_option("-o,--out", o.out_dir,
@@ -91,7 +77,9 @@ int SweepCommand(const SweepCommandOptions& o, std::ostream& out, std::ostream& 
     sweep::SweepOptions options;
     options.shard = sweep::ParseShard(o.shard);
     options.threads = o.threads;
-    options.lanes = ParseLanes(o.lanes);
+    const std::optional<int> lanes = ParseLanesOption(o.lanes);
+    if (!lanes) throw sweep::SweepUsageError(BadLanesMessage(o.lanes));
+    options.lanes = *lanes;
     options.fsync = o.fsync;
     options.out = o.out_dir.empty() ? sweep::DefaultSweepDirectory(plan, options.shard)
                                     : std::filesystem::path(o.out_dir);

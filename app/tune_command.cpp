@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "lanes_option.hpp"
 #include "output_writers.hpp"
 #include "plot_step.hpp"
 #include "quadsmc/common/validation.hpp"
@@ -87,6 +88,7 @@ CLI::App* AddTuneCommand(CLI::App& app, TuneCommandOptions& o) {
   cmd->add_option("-o,--out", o.out_dir, "output folder (default out/<scenario name>-tune)");
   cmd->add_option("-s,--set", o.overrides,
                   "override a scenario or tune key: key.path=value (repeatable)");
+  AddLanesOption(*cmd, o.lanes, "a candidate's Monte Carlo samples (tune.samples)");
   AddPlotOptions(*cmd, o.no_plot, o.python);
   CLI::Option* slurm = cmd->add_option(
       "--slurm", o.slurm_dir,
@@ -112,15 +114,20 @@ CLI::App* AddTuneCommand(CLI::App& app, TuneCommandOptions& o) {
 }
 
 int TuneCommand(const TuneCommandOptions& o, std::ostream& out, std::ostream& err) {
-  if (!o.slurm_dir.empty()) return TuneSlurmCommand(o, out, err);
   auto fail = [&](const std::string& message, int code) {
     PrintError(err, o.json, out, message, code);
     return code;
   };
+  // A bad --lanes is refused before anything is read or written, with --slurm too (the job
+  // runs the tuning with the node's own lanes: they change no result).
+  const std::optional<int> lanes = ParseLanesOption(o.lanes);
+  if (!lanes) return fail(BadLanesMessage(o.lanes), 2);
+  if (!o.slurm_dir.empty()) return TuneSlurmCommand(o, out, err);
   try {
     const tune::TunePlan plan = tune::PlanTuneFile(o.file, o.overrides);
     tune::TuneOptions options;
     options.threads = o.threads;
+    options.lanes = *lanes;
     options.out = o.out_dir.empty() ? tune::DefaultTuneDirectory(plan)
                                     : std::filesystem::path(o.out_dir);
     if (auto problem = OutputFolderProblem(options.out)) return fail(*problem, 2);

@@ -15,6 +15,7 @@ namespace quadsmc::cli {
 struct TuneCommandOptions {
   std::string file;
   std::optional<unsigned> threads;     ///< --threads; overrides tune.threads
+  std::string lanes = "auto";          ///< --lanes: auto, 1, 2, 4 or 8
   std::string out_dir;                 ///< --out; "" = out/<scenario name>-tune
   std::vector<std::string> overrides;  ///< --set key.path=value (tune.* keys included)
   bool no_plot = false;                ///< --no-plot: no convergence figure

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../sweep/test_helpers.hpp"
+#include "tune_test_text.hpp"
 
 namespace quadsmc::tune {
 namespace {
@@ -92,6 +93,42 @@ TEST_F(TuneCli, ATuningKilledWithSigkillAndResumedEqualsAnUninterruptedOne) {
     EXPECT_TRUE(run.code == 0 || run.code == 3) << run.err;  // 3: CSMC diverges, as in the paper
     EXPECT_TRUE(fs::exists(tmp_ / "tuned-run/metrics.json"));
     return;
+  }
+}
+
+TEST_F(TuneCli, ABadLanesValueExitsTwoAndWritesNothingWithOrWithoutSlurm) {
+  for (const char* bad : {"3", "0", "16", "four", ""}) {
+    const Result r = Run(Tune("bad-lanes", {"--lanes", bad}));
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--lanes"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("expected auto, 1, 2, 4 or 8"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(tmp_ / "bad-lanes")) << "nothing written";
+  }
+  const Result s = Run(Tune("bad-lanes", {"--lanes", "3", "--slurm", (tmp_ / "job").string(),
+                                          "--dry-run"}));
+  EXPECT_EQ(s.code, 2) << s.err;
+  EXPECT_FALSE(fs::exists(tmp_ / "job")) << "no job folder";
+}
+
+TEST_F(TuneCli, EveryLanesValueWritesTheSameBytes) {
+  // The robustness sweep with a robust [tune] table: a candidate's 5 samples in batches of 2
+  // and 4 (the last part-full), or each alone.
+  const fs::path file = tmp_ / "robust-tune.toml";
+  sweep::test::WriteBytes(
+      file, ReadBytes(fs::path(QUADSMC_SOURCE_DIR) / "scenarios/paper-robustness.toml") +
+                test::TuneTable("samples = 5\n"));
+  const auto with = [&](const std::string& out, const char* lanes) {
+    return Run({"tune", file.string(), "--out", (tmp_ / out).string(), "--set",
+                "simulation.duration=32.0", "--threads", "1", "--no-plot", "--lanes", lanes});
+  };
+  const Result alone = with("lanes-1", "1");
+  ASSERT_EQ(alone.code, 0) << alone.err;
+  for (const char* lanes : {"2", "4", "auto"}) {
+    const std::string out = std::string("lanes-") + lanes;
+    const Result r = with(out, lanes);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"tuned.toml", "tune.json", "sosmc/history.csv"})
+      EXPECT_EQ(ReadBytes(tmp_ / out / f), ReadBytes(tmp_ / "lanes-1" / f)) << lanes << " " << f;
   }
 }
 
