@@ -161,49 +161,6 @@ double Layer(Function f, double x, double y) {
   }
 }
 
-void EvaluateSse2(Function f, const double* x, const double* y, double* out, std::size_t n) {
-  for (std::size_t i = 0; i < n; i += 2) {
-    const __m128d a = _mm_loadu_pd(x + i), b = _mm_loadu_pd(y + i);
-    __m128d r;
-    switch (f) {
-      case kSin:
-        r = Sleef_cinz_sind2_u35sse2(a);
-        break;
-      case kCos:
-        r = Sleef_cinz_cosd2_u35sse2(a);
-        break;
-      case kSinOfSinCos:
-        r = Sleef_cinz_sincosd2_u35sse2(a).x;
-        break;
-      case kCosOfSinCos:
-        r = Sleef_cinz_sincosd2_u35sse2(a).y;
-        break;
-      case kAtan:
-        r = Sleef_cinz_atand2_u35sse2(a);
-        break;
-      case kAtan2:
-        r = Sleef_cinz_atan2d2_u35sse2(b, a);
-        break;
-      case kExp:
-        r = Sleef_cinz_expd2_u10sse2(a);
-        break;
-      case kPow:
-        r = Sleef_cinz_powd2_u10sse2(a, b);
-        break;
-      case kLog:
-        r = Sleef_cinz_logd2_u10sse2(a);
-        break;
-      case kErfc:
-        r = Sleef_cinz_erfcd2_u15sse2(a);
-        break;
-      default:
-        r = Sleef_cinz_expm1d2_u10sse2(a);
-        break;
-    }
-    _mm_storeu_pd(out + i, r);
-  }
-}
-
 /// The batch type's functions, where the layer has them (the lane kernels' calls).
 template <int N>
 bool EvaluateBatch(Function f, const double* x, const double* y, double* out, std::size_t n) {
@@ -249,12 +206,18 @@ bool EvaluateBatch(Function f, const double* x, const double* y, double* out, st
 
 TEST(MathLayer, EveryFunctionHasTheSameBitsAtEveryWidthAndOnEveryInstructionSet) {
   __builtin_cpu_init();
-  std::vector<std::string> ran = {"purec", "layer", "sse2", "batch2", "batch4", "batch8"};
-  if (__builtin_cpu_supports("sse4.1")) ran.emplace_back("sse4.1");
-  if (__builtin_cpu_supports("avx")) ran.emplace_back("avx");
-  if (__builtin_cpu_supports("avx512f")) ran.emplace_back("avx512f");
-  std::string list;
-  for (const std::string& r : ran) list += (list.empty() ? "" : ", ") + r;
+  struct Width {
+    const char* name;
+    bool runs;
+    void (*evaluate)(Function, const double*, const double*, double*, std::size_t);
+  };
+  const Width widths[] = {{"sse2", true, EvaluateSse2},
+                          {"sse4.1", __builtin_cpu_supports("sse4.1") != 0, EvaluateSse4},
+                          {"avx", __builtin_cpu_supports("avx") != 0, EvaluateAvx},
+                          {"avx512f", __builtin_cpu_supports("avx512f") != 0, EvaluateAvx512}};
+  std::string list = "purec, layer, batch2, batch4, batch8";
+  for (const Width& w : widths)
+    if (w.runs) list += std::string(", ") + w.name;
   RecordProperty("instruction_sets", list);
   std::vector<double> x, y, reference(kArguments), got(kArguments);
   for (int fi = 0; fi < kFunctionCount; ++fi) {
@@ -271,22 +234,13 @@ TEST(MathLayer, EveryFunctionHasTheSameBitsAtEveryWidthAndOnEveryInstructionSet)
     };
     for (std::size_t i = 0; i < kArguments; ++i) got[i] = Layer(f, x[i], y[i]);
     expect_same("the layer's scalar function");
-    EvaluateSse2(f, x.data(), y.data(), got.data(), kArguments);
-    expect_same("sse2");
     if (EvaluateBatch<2>(f, x.data(), y.data(), got.data(), kArguments)) expect_same("Batch<2>");
     if (EvaluateBatch<4>(f, x.data(), y.data(), got.data(), kArguments)) expect_same("Batch<4>");
     if (EvaluateBatch<8>(f, x.data(), y.data(), got.data(), kArguments)) expect_same("Batch<8>");
-    if (__builtin_cpu_supports("sse4.1")) {
-      EvaluateSse4(f, x.data(), y.data(), got.data(), kArguments);
-      expect_same("sse4.1");
-    }
-    if (__builtin_cpu_supports("avx")) {
-      EvaluateAvx(f, x.data(), y.data(), got.data(), kArguments);
-      expect_same("avx");
-    }
-    if (__builtin_cpu_supports("avx512f")) {
-      EvaluateAvx512(f, x.data(), y.data(), got.data(), kArguments);
-      expect_same("avx512f");
+    for (const Width& w : widths) {
+      if (!w.runs) continue;
+      w.evaluate(f, x.data(), y.data(), got.data(), kArguments);
+      expect_same(w.name);
     }
   }
   std::printf("math layer compared on: %s\n", list.c_str());
