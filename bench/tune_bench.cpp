@@ -2,7 +2,9 @@
 // alone, one thread. One iteration = 48 flights: a sweep of 48 samples (disturbance amplitude
 // within +-1 %), or a tuning with a budget of 48 evaluations (CMA-ES, population 8, four gains)
 // into a fresh folder. Target: evaluations per second at least 0.9x the sweep's flights per
-// second (the tuner adds little: the optimiser's step, the history line, the override).
+// second, each flight alone as the tuner's candidates fly (the tuner adds little: the
+// optimiser's step, the history line, the override). Arg 2 is the sweep in SIMD lanes (its
+// default): the candidates of a swarm differ in their gains and cannot share a batch.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -39,6 +41,7 @@ std::string ScenarioText() {
 
 void BM_TuneAgainstSweep(benchmark::State& st) {
   const bool tune = st.range(0) == 1;
+  const int lanes = st.range(0) == 2 ? 0 : 1;  // the sweep in lanes (auto), or flights alone
   static const std::string text = ScenarioText();
   static const sweep::SweepPlan sweep_plan = sweep::PlanSweep(text, "paper-sosmc.toml");
   static const tune::TunePlan tune_plan = tune::PlanTune(text, "paper-sosmc.toml");
@@ -59,6 +62,7 @@ void BM_TuneAgainstSweep(benchmark::State& st) {
     } else {
       sweep::SweepOptions o;
       o.threads = 1;
+      o.lanes = lanes;
       o.out = dir;
       const sweep::SweepOutcome r = sweep::RunSweep(sweep_plan, o);
       flights += r.ran;
@@ -66,14 +70,17 @@ void BM_TuneAgainstSweep(benchmark::State& st) {
     }
   }
   std::filesystem::remove_all(dir);
-  st.SetLabel(tune ? "tune: evaluations (+2 comparison flights)" : "sweep: flights");
+  st.SetLabel(tune          ? "tune: evaluations (+2 comparison flights)"
+              : lanes == 1 ? "sweep: flights alone"
+                           : "sweep: flights in lanes");
   st.counters["per_s"] =
       benchmark::Counter(static_cast<double>(flights), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TuneAgainstSweep)
     ->Arg(0)
     ->Arg(1)
-    ->ArgName("tune")
+    ->Arg(2)
+    ->ArgName("job")
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
