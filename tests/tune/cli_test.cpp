@@ -153,7 +153,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Bad{"tune.gain[2].min=-1.0", "tune.gain[2].min"},
                       Bad{"tune.objective[0].metric=\"after_disturbance.roll.rms\"", "tune.objective[0].metric"},
                       Bad{"tune.controller=\"sosmcc\"", "tune.controller"},
-                      Bad{"tune.statistic=\"cvar\"", "tune.statistic"}),
+                      Bad{"tune.statistic=\"cvar\"", "tune.statistic"},
+                      Bad{"tune.population=3", "tune.population"}),
     [](const auto& p) { return sweep::test::TestName(p.param.key + "_" + std::to_string(p.index)); });
 
 }  // namespace
