@@ -304,9 +304,11 @@ TuneSpec ParseTuneSpec(const toml::table& tune, const toml::table& effective,
       r.Fail(tune.get("algorithm"), r.Key("algorithm"), "\"bobyqa\"",
              "an algorithm for one gain (cmaes, pso, cobyla, neldermead)",
              "BOBYQA needs two gains or more; controller " + c + " has one");
-    // pagmo's CMA-ES refuses fewer than 5 individuals at run time, after the folder is made:
-    // refused here instead, naming the key.
-    const std::uint64_t fewest = spec.algorithm == Algorithm::kCmaes ? 5 : 0;
+    // pagmo's CMA-ES refuses fewer than 5 individuals at run time, after the folder is made,
+    // and its PSO crashes with one particle: refused here instead, naming the key.
+    const std::uint64_t fewest = spec.algorithm == Algorithm::kCmaes ? 5
+                                 : spec.algorithm == Algorithm::kPso  ? 2
+                                                                      : 0;
     if (spec.population > 0 && spec.population < fewest)
       r.Fail(tune.get("population"), r.Key("population"), std::to_string(spec.population),
              "0 (the algorithm's default) or at least " + std::to_string(fewest),

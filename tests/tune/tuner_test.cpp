@@ -139,6 +139,8 @@ const std::string kGain = "[[tune.objective]]\nmetric = \"whole.roll.rmse\"\n[[t
 INSTANTIATE_TEST_SUITE_P(
     Tune, BadTuneTable,
     ::testing::Values(
+        BadTune{"pso with one particle", "[tune]\nalgorithm = \"pso\"\npopulation = 1\n" + kGain + "key = \"controllers.sosmc.gamma.roll\"\nmin = 0.1\nmax = 1.0\n", "tune.population"},
+        BadTune{"cmaes with four individuals", "[tune]\npopulation = 4\n" + kGain + "key = \"controllers.sosmc.gamma.roll\"\nmin = 0.1\nmax = 1.0\n", "tune.population"},
         BadTune{"unknown gain", "[tune]\n" + kGain + "key = \"controllers.sosmc.gama.roll\"\nmin = 0.1\nmax = 1.0\n", "tune.gain[0].key"},
         BadTune{"unknown controller", "[tune]\n" + kGain + "key = \"controllers.pid.gamma.roll\"\nmin = 0.1\nmax = 1.0\n", "tune.gain[0].key"},
         BadTune{"bounds reversed", "[tune]\n" + kGain + "key = \"controllers.sosmc.gamma.roll\"\nmin = 1.0\nmax = 0.1\n", "tune.gain[0].max"},
