@@ -217,24 +217,36 @@ class ClosedLoop:
         return self._loop.last_row
 
 
+def _lanes(function: str, lanes: Union[int, str]) -> int:
+    """The lane count of ``lanes=``: "auto" (0) or 1, 2, 4, 8, as the CLI's ``--lanes``."""
+    if lanes == "auto":
+        return 0
+    if isinstance(lanes, int) and not isinstance(lanes, bool) and lanes in (1, 2, 4, 8):
+        return lanes
+    raise ValueError(f"{function}(lanes={lanes!r}): \"auto\", 1, 2, 4 or 8")
+
+
 def sweep(scenario: Union[Scenario, str], out: Optional[str] = None, threads: int = 0,
           shard: Optional[str] = None,
-          progress: Optional[Callable[[int, int], None]] = None) -> Dict[str, Any]:
+          progress: Optional[Callable[[int, int], None]] = None,
+          lanes: Union[int, str] = "auto") -> Dict[str, Any]:
     """Runs the scenario's Monte Carlo sweep ([sweep] table) as ``quadsmc sweep`` does.
 
     Returns summary.json as a dict. ``out``: the output folder (journal, samples.csv,
     summary.json, sweep.json; a rerun resumes it); None flies in a temporary folder, removed
     after. ``threads``: 0 for every core. ``progress(done, total)`` is called about twice a
     second. Ctrl-C (KeyboardInterrupt) stops it within a sample's time; with ``out`` the journal
-    keeps what was finished and the next call resumes.
+    keeps what was finished and the next call resumes. ``lanes``: the flights a batch of SIMD
+    lanes holds, "auto" (the widest this CPU runs), 1, 2, 4 or 8; never changes a result.
     """
     s = _scenario(scenario)
     if not isinstance(threads, int) or isinstance(threads, bool) or threads < 0:
         raise ValueError(f"sweep(threads={threads!r}): an integer >= 0 (0: every core)")
+    n = _lanes("sweep", lanes)
     if out is None:
         with tempfile.TemporaryDirectory(prefix="quadsmc-sweep-") as tmp:
-            return _quadsmc._sweep(s, tmp, threads, shard, progress)["summary"]
-    return _quadsmc._sweep(s, str(out), threads, shard, progress)["summary"]
+            return _quadsmc._sweep(s, tmp, threads, shard, progress, n)["summary"]
+    return _quadsmc._sweep(s, str(out), threads, shard, progress, n)["summary"]
 
 
 def stability(scenario: Union[Scenario, str], closed_loop: bool = True,
@@ -248,7 +260,7 @@ def stability(scenario: Union[Scenario, str], closed_loop: bool = True,
 
 
 def tune(scenario: Union[Scenario, str], out: Optional[str] = None,
-         threads: Optional[int] = None) -> Dict[str, Any]:
+         threads: Optional[int] = None, lanes: Union[int, str] = "auto") -> Dict[str, Any]:
     """Tunes the gains the scenario's [tune] table frees, as ``quadsmc tune`` does
     (docs/tuning.md), and returns tune.json as a dict.
 
@@ -256,13 +268,15 @@ def tune(scenario: Union[Scenario, str], out: Optional[str] = None,
     a rerun resumes it); None tunes in a temporary folder, removed after. ``threads``: None for
     tune.threads, 0 for every core; never changes a result. The C++ runs without the GIL; unlike
     a sweep, a tuning is not interrupted by Ctrl-C before it ends (kill it and rerun with the
-    same ``out`` to resume).
+    same ``out`` to resume). ``lanes``: a candidate's Monte Carlo samples per batch of SIMD
+    lanes, as for ``sweep``; never changes a result.
     """
     s = _scenario(scenario)
     if threads is not None and (not isinstance(threads, int) or isinstance(threads, bool) or
                                 threads < 0):
         raise ValueError(f"tune(threads={threads!r}): None or an integer >= 0 (0: every core)")
+    n = _lanes("tune", lanes)
     if out is None:
         with tempfile.TemporaryDirectory(prefix="quadsmc-tune-") as tmp:
-            return _quadsmc._tune(s, os.path.join(tmp, "tune"), threads)
-    return _quadsmc._tune(s, str(out), threads)
+            return _quadsmc._tune(s, os.path.join(tmp, "tune"), threads, n)
+    return _quadsmc._tune(s, str(out), threads, n)

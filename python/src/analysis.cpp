@@ -16,7 +16,7 @@ namespace quadsmc::python {
 namespace {
 
 py::dict Sweep(const PyScenario& ps, const std::string& out, unsigned threads,
-               const std::optional<std::string>& shard, const py::object& progress) {
+               const std::optional<std::string>& shard, const py::object& progress, int lanes) {
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
     throw py::type_error("sweep(progress=...): a callable (done, total), got " +
                          py::repr(progress).cast<std::string>());
@@ -25,6 +25,7 @@ py::dict Sweep(const PyScenario& ps, const std::string& out, unsigned threads,
                                         : sweep::PlanSweep(ps.text, ps.source, ps.overrides);
   sweep::SweepOptions options;
   options.threads = threads;
+  options.lanes = lanes;
   options.out = out;
   if (shard) options.shard = sweep::ParseShard(*shard);
   bool interrupted = false;
@@ -112,13 +113,15 @@ py::object Stability(const PyScenario& ps, bool closed_loop,
   return py::module_::import("json").attr("loads")(out.str());
 }
 
-py::object Tune(const PyScenario& ps, const std::string& out, std::optional<unsigned> threads) {
+py::object Tune(const PyScenario& ps, const std::string& out, std::optional<unsigned> threads,
+                int lanes) {
   // The CLI's planning: the file (or text) with the same --set assignments, tune.* included.
   const tune::TunePlan plan = ps.path ? tune::PlanTuneFile(*ps.path, ps.overrides)
                                       : tune::PlanTune(ps.text, ps.source, ps.overrides);
   tune::TuneOptions options;
   options.out = out;
   options.threads = threads;
+  options.lanes = lanes;
   tune::TuneOutcome outcome;
   {
     py::gil_scoped_release release;
@@ -142,12 +145,13 @@ void BindAnalysis(py::module_& m) {
     }
   });
   m.def("_sweep", &Sweep, py::arg("scenario"), py::arg("out"), py::arg("threads") = 0,
-        py::arg("shard") = py::none(), py::arg("progress") = py::none());
+        py::arg("shard") = py::none(), py::arg("progress") = py::none(), py::arg("lanes") = 0);
   m.def("_stability", &Stability, py::arg("scenario"), py::arg("closed_loop") = true,
         py::arg("reaching_tolerance") = py::none(), py::arg("delta1") = py::none(),
         py::arg("reduced_form") = py::none(), py::arg("integrator") = py::none(),
         py::arg("horizon") = py::none());
-  m.def("_tune", &Tune, py::arg("scenario"), py::arg("out"), py::arg("threads") = py::none());
+  m.def("_tune", &Tune, py::arg("scenario"), py::arg("out"), py::arg("threads") = py::none(),
+        py::arg("lanes") = 0);
 }
 
 }  // namespace quadsmc::python

@@ -35,6 +35,21 @@ def test_sweep_summary_is_the_cli_summary_json(cli, tmp_path):
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
 
 
+def test_every_lanes_value_gives_the_same_sweep(tmp_path):
+    s = quadsmc.Scenario.load(str(ROBUSTNESS)).update(SWEEP_SET)
+    alone = quadsmc.sweep(s, out=str(tmp_path / "1"), threads=1, lanes=1)
+    for lanes in (2, 4, 8, "auto"):
+        assert quadsmc.sweep(s, out=str(tmp_path / str(lanes)), threads=1, lanes=lanes) == alone
+        for name in ("summary.json", "samples.csv"):
+            assert ((tmp_path / str(lanes) / name).read_bytes() ==
+                    (tmp_path / "1" / name).read_bytes()), (lanes, name)
+    for bad in (0, 3, 16, "4", True, None):
+        with pytest.raises(ValueError, match="lanes"):
+            quadsmc.sweep(s, lanes=bad)
+        with pytest.raises(ValueError, match="lanes"):
+            quadsmc.tune(s, lanes=bad)
+
+
 def test_sweep_progress_and_bad_arguments():
     s = quadsmc.Scenario.load(str(ROBUSTNESS)).update(SWEEP_SET)
     seen = []
